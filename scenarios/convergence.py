@@ -205,10 +205,11 @@ def _figure(path, args, results, summary):
         key = f"{sigma_deg:g}"
         if key in summary["extrapolation"]:
             ex = summary["extrapolation"][key]
-            value, order = ex.get("observed_order_CN"), ex.get("observed_order")
-            if value is None:
-                value, order = ex["first_order_CN"], 1.0
-            ax.plot([0.0], [value], "x", color=line.get_color(), label=f"extrapolated (order {order:.2f})")
+            ax.plot([0.0], [ex["first_order_CN"]], "x", color=line.get_color(),
+                    label="extrapolated, order 1" if i == 0 else None)
+            if "observed_order_CN" in ex:
+                ax.plot([0.0], [ex["observed_order_CN"]], "+", ms=9, color=line.get_color(),
+                        label=f"extrapolated, observed order {ex['observed_order']:.2f}")
     shown = [(a, cl) for a, cl in EXPERIMENT if any(abs(a - s) < 0.5 for s in args.sigma_deg)]
     for j, (a, cl) in enumerate(shown):
         ax.plot([0.0], [cl / np.cos(np.radians(a))], "k*", ms=9, label="experiment (Polhamus)" if j == 0 else None)

@@ -197,7 +197,7 @@ def test_load_outside_the_planform_vanishes_with_the_lattice():
     "at 20 deg against 0.754 (Polhamus TN D-3767) and 0.78 (suction analogy); the vortex core sets them: "
     "at a fixed core the lattice converges to about 1.58 / 1.29 / 1.12 / 1.05 / 1.00 for cores of 0.1 / 0.05 / "
     "0.025 / 0.0125 / 0.00625 c; on 40 rows the core no longer matters (1.020-1.027 for cores of 0.003125-0.00625 c), "
-    "so the scheme's limit is about 0.97-1.0, 25-30 % above experiment (docs/method.md, 'Convergence' and 'The young "
+    "so the scheme's limit is about 0.94-1.0, 25-33 % above experiment (docs/method.md, 'Convergence' and 'The young "
     "vorticity's core sets the loads')"))
 def test_separated_normal_force_near_experiment():
     """On 10 rows the separated CN at 20 deg lies within 10 % of experiment (CL 0.708 at
