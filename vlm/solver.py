@@ -153,21 +153,19 @@ class SolverOptions:
     edge_offset: float = 0.5
 
     def __post_init__(self):
-        def positive(name, low=0.0, high=np.inf, closed_low=False):
+        def positive(name, low=0.0, high=np.inf, closed_low=False, closed_high=False):
             v = getattr(self, name)
             ok = isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v)
-            ok = ok and (v >= low if closed_low else v > low) and v < high
+            ok = ok and (v >= low if closed_low else v > low) and (v <= high if closed_high else v < high)
             if not ok:
-                bound = f"[{low}" if closed_low else f"({low}"
-                raise ValueError(f"{name} must be a number in {bound}, {high}), got {v!r}")
+                bound = ("[" if closed_low else "(") + f"{low}, {high}" + ("]" if closed_high else ")")
+                raise ValueError(f"{name} must be a number in {bound}, got {v!r}")
 
         if self.time_step is not None:
             positive("time_step", 0.0, 10.0)
         positive("core", 0.0, 100.0, closed_low=True)
         positive("core_growth", 0.0, 1e3)
-        if not (isinstance(self.shed_core, (int, float)) and not isinstance(self.shed_core, bool)
-                and 0.0 < self.shed_core <= 1.0):
-            raise ValueError(f"shed_core must be a number in (0, 1] (a fraction of core), got {self.shed_core!r}")
+        positive("shed_core", 0.0, 1.0, closed_high=True)  # a fraction of core
         positive("shed_fraction", 0.0, 1.0)
         positive("wake_length", 0.0, 1e3)
         positive("rollup_length", 0.0, 1e3)
@@ -321,6 +319,10 @@ class UnsteadyVLM:
         # streamwise segments between node rows r and r + 1 r + 1/2 steps ago.
         self._node_row_core = self._core_at_age(np.arange(rows + 2))
         self._stream_core = self._core_at_age(np.arange(rows + 1) + 0.5)
+        # The same, one per packed segment / free node of rows 1.. (sliced to the rows present).
+        self._cross_seg_core = np.repeat(self._node_row_core[1:], n_sep)
+        self._stream_seg_core = np.repeat(self._stream_core, n_q)
+        self._free_node_core = np.repeat(self._node_row_core[1:], n_q)
         n_seg_max = rows * n_sep + rows * n_q + sa.shape[0]
         self._buf = _Buffers(
             wake=np.zeros((rows + 2, n_q, 3)),
@@ -452,14 +454,14 @@ class UnsteadyVLM:
         b.seg_a[k : k + m] = wake[1 : n_rows + 1, lat.sep_a].reshape(-1, 3)
         b.seg_b[k : k + m] = wake[1 : n_rows + 1, lat.sep_b].reshape(-1, 3)
         b.seg_g[k : k + m] = cross.ravel()
-        b.seg_core[k : k + m] = np.repeat(self._node_row_core[1 : n_rows + 1], n_sep)
+        b.seg_core[k : k + m] = self._cross_seg_core[:m]
         k += m
         stream = g[:n_rows] @ self._sep_node_incidence  # (n_rows, n_q)
         m = n_rows * n_q
         b.seg_a[k : k + m] = wake[:n_rows].reshape(-1, 3)
         b.seg_b[k : k + m] = wake[1 : n_rows + 1].reshape(-1, 3)
         b.seg_g[k : k + m] = stream.ravel()
-        b.seg_core[k : k + m] = np.repeat(self._stream_core[:n_rows], n_q)
+        b.seg_core[k : k + m] = self._stream_seg_core[:m]
         k += m
         return k
 
@@ -632,8 +634,7 @@ class UnsteadyVLM:
         between them produces spurious loads.
         """
         z0, z1 = old[:, 2], new[:, 2]
-        n_q = self.lattice.sep_nodes.size
-        clearance = self.options.clearance * np.repeat(self._node_row_core[1 : old.shape[0] // n_q + 1], n_q)
+        clearance = self.options.clearance * self._free_node_core[: old.shape[0]]
         near = (z0 * z1 < 0.0) | (np.abs(z1) < clearance)
         if not np.any(near):
             return 0
