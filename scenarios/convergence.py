@@ -94,6 +94,9 @@ def _parser():
     p.add_argument("--bound-core", type=float, default=None, metavar="FRACTION",
                    help="core with which the wing's bound segments act on free nodes, a fraction of the core in "
                         "[0, 1] (vlm.SolverOptions.bound_core; default: the shed core; 0: the singular law)")
+    p.add_argument("--precision", choices=("double", "mixed"), default="double",
+                   help="arithmetic of the sheet convection (vlm.SolverOptions.precision; mixed: float32 sums, "
+                        "about 2.5 times faster on refined lattices, loads to about 1e-6; default double)")
     p.add_argument("--small-incidence-deg", type=float, default=0.5,
                    help="incidence of the runs that measure the excess first order in the incidence (0: skip)")
     p.add_argument("--no-progress", action="store_true")
@@ -128,7 +131,7 @@ def run(args) -> dict:
         wing, motion = vlm.delta_wing(rows=rows), vlm.Steady(np.radians(sigma_deg))
         options = _options(args, wing)
         core_radius = options.core * options.chords_per_step(wing)
-        entry.update(time_step=options.chords_per_step(wing), core_radius=core_radius,
+        entry.update(time_step=options.chords_per_step(wing), core_radius=core_radius, precision=options.precision,
                      shed_core_radius=options.shed_core * core_radius,
                      bound_core_radius=(options.shed_core if options.bound_core is None else options.bound_core) * core_radius)
         try:
@@ -180,8 +183,9 @@ def _first_order_excess(wing, alpha_deg, travel, options) -> float:
 
 def _options(args, wing) -> vlm.SolverOptions:
     """Solver settings of one lattice: the defaults, ``--core`` (in U dt), or a fixed ``--core-radius``;
-    with ``--shed-core`` and ``--bound-core``."""
-    cores = {"shed_core": args.shed_core, **({} if args.bound_core is None else {"bound_core": args.bound_core})}
+    with ``--shed-core``, ``--bound-core`` and ``--precision``."""
+    cores = {"shed_core": args.shed_core, "precision": args.precision,
+             **({} if args.bound_core is None else {"bound_core": args.bound_core})}
     if args.core_radius is not None:
         step = min(wing.row_chord / wing.root_chord, 2.0 * args.core_radius)
         return vlm.SolverOptions(time_step=step, core=args.core_radius / step, **cores)

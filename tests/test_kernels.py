@@ -67,6 +67,25 @@ def test_hot_kernel_agrees_with_the_reference_law_and_is_thread_count_independen
         assert np.array_equal(serial, threaded)
 
 
+def test_single_precision_kernel_is_within_its_stated_error():
+    """``add_velocity(single=True)`` sums in float32: within ``SINGLE_PRECISION_ERROR`` of the
+    float64 sum (as a fraction of the largest velocity), with and without a core and with
+    10,000 segments (a 20-row wake's size), and still thread-count independent."""
+    rng = np.random.default_rng(11)
+    t, a, b, g = _random_segments(rng, 200, 10_000, zero_every=7)
+    for core in (0.0, 0.05):
+        double, single = np.zeros_like(t), np.zeros_like(t)
+        kernels.add_velocity(t, a, b, g, core, double)
+        kernels.add_velocity(t, a, b, g, core, single, single=True)
+        err = np.max(np.abs(single - double)) / np.max(np.abs(double))
+        assert 1e-9 < err < kernels.SINGLE_PRECISION_ERROR  # really single, and within its bound
+        args = kernels.soa_args(t, a, b, g, core, np.float32)
+        serial, threaded = np.zeros_like(t), np.zeros_like(t)
+        kernels._velocity_serial(*args, serial)
+        kernels._velocity_parallel(*args, threaded)
+        assert np.array_equal(serial, threaded)
+
+
 def test_per_segment_cores_are_each_segments_own():
     """A core radius per segment (SolverOptions.shed_core: the core grows with the age of the
     vorticity) gives the sum of each segment's law with its own core, zero-circulation

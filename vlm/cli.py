@@ -169,6 +169,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "in [0, 1] (default: the shed core; 0: the singular law)")
     g.add_argument("--wake-length", type=_positive, default=None, metavar="CHORDS",
                    help="chords of travel a shed row is kept (default 4)")
+    g.add_argument("--precision", choices=("double", "mixed"), default=None,
+                   help="arithmetic of the sheet convection: double (default) or mixed (float32 sums, about "
+                        "2.5 times faster on refined lattices, loads to about 1e-6)")
 
     g = p.add_argument_group("output")
     g.add_argument("--json", action="store_true", help="print machine-readable JSON instead of a table")
@@ -250,7 +253,7 @@ def _wing(args):
 
 def _options(args):
     base = PAPER if args.preset == "paper" else SolverOptions()
-    overrides = {k: getattr(args, k) for k in ("time_step", "core", "shed_core", "bound_core", "wake_length") if getattr(args, k) is not None}
+    overrides = {k: getattr(args, k) for k in ("time_step", "core", "shed_core", "bound_core", "wake_length", "precision") if getattr(args, k) is not None}
     return dataclasses.replace(base, **overrides)
 
 

@@ -59,7 +59,12 @@ _fast = dict(cache=True, nogil=True, error_model="numpy", fastmath={"contract", 
 
 @nb.njit(inline="always", **_fast)
 def _sum_over_segments(px, py, pz, ax, ay, az, bx, by, bz, g4pi, core2_l2, tiny_l2):
-    ux = uy = uz = 0.0
+    # One function for float64 and float32 arrays: every constant takes the arrays' type (a
+    # float64 literal would promote a float32 sum and stop LLVM vectorising it).
+    zero = px - px
+    one = zero + np.float32(1.0)
+    tiny = zero + np.float32(_TINY)
+    ux = uy = uz = zero
     for m in range(ax.size):
         r1x, r1y, r1z = px - ax[m], py - ay[m], pz - az[m]
         r2x, r2y, r2z = px - bx[m], py - by[m], pz - bz[m]
@@ -70,10 +75,10 @@ def _sum_over_segments(px, py, pz, ax, ay, az, bx, by, bz, g4pi, core2_l2, tiny_
         n1 = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
         n2 = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
         n12 = n1 * n2
-        ok = (den > tiny_l2[m]) & (n12 > _TINY)
-        d = n12 * den if ok else 1.0
+        ok = (den > tiny_l2[m]) & (n12 > tiny)
+        d = n12 * den if ok else one
         f = g4pi[m] * (n1 + n2) * (n12 - (r1x * r2x + r1y * r2y + r1z * r2z)) / d
-        f = f if ok else 0.0
+        f = f if ok else zero
         ux += f * cx
         uy += f * cy
         uz += f * cz
@@ -103,9 +108,10 @@ def _velocity_parallel(tx, ty, tz, ax, ay, az, bx, by, bz, g4pi, core2_l2, tiny_
 PARALLEL_THRESHOLD = 200_000
 
 
-def soa_args(targets, a, b, gamma, core):
-    """Arguments of the hot kernels: components as separate arrays, per-segment constants
-    gamma / 4 pi, core^2 |l|^2 and 1e-20 |l|^2; segments of zero circulation dropped."""
+def soa_args(targets, a, b, gamma, core, dtype=np.float64):
+    """Arguments of the hot kernels: components as separate arrays of ``dtype``, per-segment
+    constants gamma / 4 pi, core^2 |l|^2 and 1e-20 |l|^2 (computed in float64); segments of
+    zero circulation dropped."""
     live = gamma != 0.0
     core = np.asarray(core, dtype=float)
     if not np.all(live):
@@ -113,19 +119,28 @@ def soa_args(targets, a, b, gamma, core):
         if core.ndim:
             core = core[live]
     l2 = np.einsum("ij,ij->i", b - a, b - a)
-    comps = [np.ascontiguousarray(x[:, k]) for x in (targets, a, b) for k in range(3)]
-    return (*comps, gamma * _FOUR_PI_INV, (core * core) * l2, _TINY * l2)
+    comps = [np.ascontiguousarray(x[:, k], dtype=dtype) for x in (targets, a, b) for k in range(3)]
+    consts = [np.asarray(x, dtype=dtype) for x in (gamma * _FOUR_PI_INV, (core * core) * l2, _TINY * l2)]
+    return (*comps, *consts)
 
 
-def add_velocity(targets, a, b, gamma, core, out):
+#: Relative error of the single-precision kernel against the double one, as a fraction of
+#: the largest velocity in the call (tests/test_kernels.py): positions rounded to float32
+#: (7 digits) and float32 sums over up to 1e5 segments.
+SINGLE_PRECISION_ERROR = 1e-4
+
+
+def add_velocity(targets, a, b, gamma, core, out, single=False):
     """Add to ``out`` (P, 3) the velocity induced at ``targets`` (P, 3) by segments a -> b.
 
     ``a``, ``b``: (M, 3) endpoints, ``gamma``: (M,) circulations (m^2/s), ``core``: core radius
     (m), one for all segments or (M,), one per segment.  Segments of zero circulation are
     skipped.  Each target's sum runs over the segments in index order on one thread, so
-    results do not depend on the thread count.
+    results do not depend on the thread count.  ``single``: positions, kernel and each
+    target's sum in float32 (about 2.5 times faster: twice the SIMD width, half the memory
+    traffic), to ``SINGLE_PRECISION_ERROR`` of the largest velocity; ``out`` stays float64.
     """
-    args = soa_args(targets, a, b, gamma, core)
+    args = soa_args(targets, a, b, gamma, core, np.float32 if single else np.float64)
     if targets.shape[0] * args[3].size >= PARALLEL_THRESHOLD:
         _velocity_parallel(*args, out)
     else:

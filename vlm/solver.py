@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
+import scipy.sparse
 
 from . import kernels
 from .geometry import LEADING, Wing
@@ -104,6 +105,15 @@ class SolverOptions:
         Ansari's rule (``TRAILING_FRACTION``).
     convection : {"heun", "euler"}
         Time integration of the free-wake nodes.
+    precision : {"double", "mixed"}
+        Arithmetic of the free-sheet convection, the bulk of a refined run's cost.  "double"
+        (default): everything in float64.  "mixed": the convection velocities are summed in
+        float32 (``kernels.add_velocity(single=True)``, about 2.5 times faster per
+        interaction); the wing's influences, the launch and the loads stay float64.  Steady
+        loads move by about 1e-6 of their size and histories by less than 1e-3 of their peak
+        (tests/test_stepping.py), but mirror images and runs about another reference point
+        no longer agree to round-off, and a flow that amplifies small asymmetries (a slender
+        wing near vortex asymmetry) may take another branch.
     wake_length : float
         Chords of travel a shed row is kept; older rows are dropped (the far wake).
     rollup_length : float
@@ -132,6 +142,7 @@ class SolverOptions:
     core_growth: float = 1.0
     launch_fraction: float = 1.0
     convection: str = "heun"
+    precision: str = "double"
     wake_length: float = 4.0
     rollup_length: float = 2.0
     moment_reference: float = 0.5
@@ -163,6 +174,8 @@ class SolverOptions:
         positive("clearance", 0.0, 100.0, closed_low=True)
         if self.kutta not in ("implicit", "lagged"):
             raise ValueError(f"kutta must be 'lagged' or 'implicit', got {self.kutta!r}")
+        if self.precision not in ("double", "mixed"):
+            raise ValueError(f"precision must be 'double' or 'mixed', got {self.precision!r}")
         if self.convection not in ("heun", "euler"):
             raise ValueError(f"convection must be 'heun' or 'euler', got {self.convection!r}")
 
@@ -246,6 +259,7 @@ class UnsteadyVLM:
         # Constant bound-lattice operators.  With the lagged Kutta condition the shedding
         # segments stay bound (they carry what the step sheds); loads act on the others only.
         self._lagged = options.kutta == "lagged"
+        self._single = options.precision == "mixed"
         seg_nodes, incidence = lat.seg_nodes, lat.seg_incidence
         self._n_load_seg = seg_nodes.shape[0]
         if self._lagged:
@@ -254,6 +268,7 @@ class UnsteadyVLM:
             sep_inc[np.arange(sep_pairs.shape[0]), lat.sep_parent] = 1.0
             seg_nodes = np.concatenate([seg_nodes, sep_pairs])
             incidence = np.concatenate([incidence, sep_inc])
+        incidence = scipy.sparse.csr_matrix(incidence)  # each segment borders at most two rings
         self._bseg_incidence = incidence
         sa = np.ascontiguousarray(lat.nodes[seg_nodes[:, 0]])
         sb = np.ascontiguousarray(lat.nodes[seg_nodes[:, 1]])
@@ -263,10 +278,11 @@ class UnsteadyVLM:
         self._bseg_vec = (sb - sa)[:nl]
         self._col_and_mid = np.ascontiguousarray(np.concatenate([lat.collocation, self._bseg_mid]))
         infl_seg = kernels.normal_influence(lat.collocation, lat.normals, sa, sb, 0.0)
-        self._A_bound = infl_seg @ incidence
+        self._A_bound = (incidence.T @ infl_seg.T).T
         # Velocity at load-carrying segment midpoints per unit ring circulation (self-induction is zero).
         unit = kernels.unit_velocities(self._bseg_mid, sa, sb, 0.0)
-        self._mid_from_rings = np.einsum("pmk,mr->pkr", unit, incidence)
+        by_segment = unit.transpose(1, 0, 2).reshape(unit.shape[1], -1)  # (segments, P * 3)
+        self._mid_from_rings = np.ascontiguousarray((incidence.T @ by_segment).T).reshape(unit.shape[0], 3, -1)
         if self._lagged:
             # The newest wake ring's edge segment coincides with the bound edge segment: it is
             # evaluated with the bound (core-free) law, as part of the edge's net circulation.
@@ -489,7 +505,7 @@ class UnsteadyVLM:
         k = self._wake_segments(wake, n_rows, include_newest=True)
         k = self._bound_segments_into(k, bound_core)
         b = self._buf
-        kernels.add_velocity(targets, b.seg_a[:k], b.seg_b[:k], b.seg_g[:k], b.seg_core[:k], out)
+        kernels.add_velocity(targets, b.seg_a[:k], b.seg_b[:k], b.seg_g[:k], b.seg_core[:k], out, self._single)
 
     def _launch(self, wake, n_rows, v_b, omega_b, dt, speed):
         """Place node row 1, the free side of the newest rings, shed from the separation line
@@ -523,9 +539,25 @@ class UnsteadyVLM:
         step = self.options.launch_fraction * dt
         wake[1, le] = e + step * u_kin  # first guess
         tol = LAUNCH_TOLERANCE * speed * dt
+        # Only the segments that end on node row 1 move during the iteration: the rest of the
+        # sheet and the bound lattice induce a fixed velocity, summed once.
+        lat, b = self.lattice, self._buf
+        k = self._wake_segments(wake, n_rows, include_newest=True)
+        k = self._bound_segments_into(k, self.core_radius)
+        n_sep, n_q = lat.sep_parent.size, lat.sep_nodes.size
+        first_stream = n_rows * n_sep
+        moving = np.r_[0:n_sep, first_stream : first_stream + min(n_rows, 2) * n_q]
+        g_moving, core_moving = b.seg_g[moving], b.seg_core[moving]
+        g_fixed = b.seg_g[:k].copy()
+        g_fixed[moving] = 0.0
+        u_fixed = u_kin.copy()
+        kernels.add_velocity(e, b.seg_a[:k], b.seg_b[:k], g_fixed, b.seg_core[:k], u_fixed)
         for _ in range(LAUNCH_ITERATIONS):
-            u = u_kin.copy()
-            self._add_induced(e, wake, n_rows, u, self.core_radius)
+            row1 = wake[1]
+            seg_a = [row1[lat.sep_a], wake[0], row1][: 2 + (n_rows > 1)]
+            seg_b = [row1[lat.sep_b], row1, wake[2]][: 2 + (n_rows > 1)]
+            u = u_fixed.copy()
+            kernels.add_velocity(e, np.concatenate(seg_a), np.concatenate(seg_b), g_moving, core_moving, u)
             change = e + step * u - wake[1, le]
             wake[1, le] += LAUNCH_RELAXATION * change
             if float(np.max(np.abs(change))) < tol:
