@@ -536,25 +536,29 @@ def test_separated_loads_are_converged_in_the_step_at_a_fixed_core():
     assert abs(cn2 - cn1) < 0.02 * cn1 and abs(x2 - x1) < 0.015
 
 
-def test_separated_loads_follow_the_bound_on_free_core():
-    """The core with which the wing's bound segments act on the free sheet (``bound_core``)
-    smears the bound lattice's flow round the edge for the young sheet, and the separated
-    loads rise with it.  With the singular law there (0: the law the bound lattice uses on its
-    own collocation points) steady CN on 10 rows at 20 / 25 / 30 deg lies within 5 % of the
-    suction analogy (Polhamus, NASA TN D-3767: 0.783 / 1.056 / 1.344) with the centre of
-    pressure at 0.57-0.62 c, and the default (the shed core) lies at least 30 % higher at 20
-    deg (docs/method.md, "The bound-on-free core").  ``bound_core`` None is the shed core,
-    bitwise."""
-    w = vlm.delta_wing(rows=10)
-    singular = vlm.SolverOptions(bound_core=0.0)
-    for deg in (20.0, 25.0, 30.0):
-        r = vlm.simulate(w, vlm.Steady(np.radians(deg)), max_travel=10.0, options=singular)
-        assert r.steady, deg
-        f = r.final()
-        assert abs(f["CN"] / polhamus_cn(np.radians(deg)) - 1.0) < 0.05, (deg, f)
-        assert 0.57 < 0.5 - f["Cm"] / f["CN"] < 0.62, (deg, f)
-        if deg == 20.0:
-            assert _separated_cn_20(10).final()["CN"] > 1.3 * f["CN"]
+def test_the_bound_on_free_core_is_a_numerical_length_that_goes_with_the_lattice():
+    """The core with which the wing's bound segments act on the free sheet (``bound_core``,
+    a fraction of a core that shrinks with the row spacing) smears the bound lattice's flow
+    round the edge for the young sheet.  Refining the lattice from 10 to 20 rows at 20 deg,
+    the default (the shed core) falls and the singular law (0) rises: they bracket the
+    converged CN and their gap shrinks at about first order in the row spacing (measured
+    0.487 -> 0.266; on 30 / 40 rows 0.147 / 0.099, docs/method.md, "Refinement to 40 rows"),
+    with the centre of pressure of both near conical flow's two thirds.  Mixed precision
+    (loads to 1e-6) keeps the two 20-row runs to about 10 s.  ``bound_core`` None is the
+    shed core, bitwise."""
+    cn = {}
+    for rows in (10, 20):
+        for law, bound_core in (("default", None), ("singular", 0.0)):
+            options = vlm.SolverOptions(bound_core=bound_core, precision="mixed")
+            r = vlm.simulate(vlm.delta_wing(rows=rows), vlm.Steady(np.radians(20.0)), travel=8.0, options=options)
+            n = len(r.travel) // 5
+            c_n, c_m = r.coefficients["CN"][-n:].mean(), r.coefficients["Cm"][-n:].mean()
+            cn[law, rows] = c_n
+            assert 0.57 < 0.5 - c_m / c_n < 0.63, (law, rows, c_n, c_m)
+    assert cn["default", 20] < cn["default", 10] and cn["singular", 20] > cn["singular", 10], cn
+    assert cn["singular", 20] < cn["default", 20], cn
+    gap = {rows: cn["default", rows] - cn["singular", rows] for rows in (10, 20)}
+    assert gap[20] < 0.65 * gap[10], gap
     small = vlm.delta_wing(rows=4)
     runs = [vlm.simulate(small, vlm.Steady(np.radians(20.0)), travel=1.5, options=o).coefficients["CN"]
             for o in (vlm.SolverOptions(), vlm.SolverOptions(bound_core=1.0))]

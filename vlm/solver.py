@@ -83,17 +83,17 @@ class SolverOptions:
         core then grows with the vorticity's age, its square linearly as a diffusing
         Lamb-Oseen vortex's (r_c^2 = r_0^2 + 4 alpha nu t), to ``core`` after ``core_growth``
         chords of travel, and stays there; bound segments act on free nodes with the shed
-        core unless ``bound_core`` is given.  1 (default): one core for all free vorticity.  The young vorticity's core is
-        the one that sets the separated loads: 0.25 brings them much closer to the suction
-        analogy (docs/method.md, "The young vorticity's core sets the loads").
+        core unless ``bound_core`` is given.  1 (default): one core for all free vorticity.
+        The young vorticity's core is the one that sets the separated loads on a given
+        lattice (docs/method.md, "The young vorticity's core sets the loads").
     bound_core : float or None
         Core radius with which the wing's bound segments act on free nodes, as a fraction of
         ``core``, in [0, 1]; None (default): the shed core (``shed_core`` x ``core``).  0 is
         the singular law, as the bound lattice acts on its own collocation points.  A core
         smears the bound lattice's flow round the edge for the young sheet, and the separated
-        loads rise with it; 0 brings them to the suction analogy on 10-20 rows but is not yet
-        robust on every table run (docs/method.md, "The bound-on-free core").  The launch
-        velocity on the edge always uses ``core`` (``UnsteadyVLM._launch``).
+        loads rise with it; with 0 they converge from below where the default converges from
+        above, the gap shrinking as the row spacing (docs/method.md, "Refinement to 40
+        rows").  The launch velocity on the edge always uses ``core`` (``UnsteadyVLM._launch``).
     core_growth : float
         Chords of travel over which the core grows from ``shed_core`` x ``core`` to ``core``
         (ages are counted in nominal steps).
