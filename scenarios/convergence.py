@@ -93,7 +93,8 @@ def _parser():
                         "one chord (vlm.SolverOptions.shed_core; default 1: one core)")
     p.add_argument("--bound-core", type=float, default=None, metavar="FRACTION",
                    help="core with which the wing's bound segments act on free nodes, a fraction of the core in "
-                        "[0, 1] (vlm.SolverOptions.bound_core; default: the shed core; 0: the singular law)")
+                        "[0, 1] (vlm.SolverOptions.bound_core; default 1/sqrt(3), the sheet-equivalent core; 0: the "
+                        "singular law; 1: the free core)")
     p.add_argument("--precision", choices=("double", "mixed"), default="double",
                    help="arithmetic of the sheet convection (vlm.SolverOptions.precision; mixed: float32 sums, "
                         "about 2.5 times faster on refined lattices, loads to about 1e-6; default double)")
@@ -133,7 +134,7 @@ def run(args) -> dict:
         core_radius = options.core * options.chords_per_step(wing)
         entry.update(time_step=options.chords_per_step(wing), core_radius=core_radius, precision=options.precision,
                      shed_core_radius=options.shed_core * core_radius,
-                     bound_core_radius=(options.shed_core if options.bound_core is None else options.bound_core) * core_radius)
+                     bound_core_radius=options.bound_core * core_radius)
         try:
             r = vlm.simulate(wing, motion, travel=args.travel, options=options)
             attached = vlm.simulate(wing, motion, separation=False, max_travel=args.travel, options=options).final()["CN"]

@@ -72,8 +72,7 @@ def test_young_core_brings_the_sheet_circulation_near_conical_along_the_chord():
     discrete sheet's circulation crossing x / c = 0.35 / 0.5 / 0.65 / 0.8 (10 rows, steady)
     exceeds it with the default core, the young core being several times the vortex's distance
     from the edge near the apex, and ``shed_core`` 0.25 (the core growing from a quarter of the
-    default over one chord) brings it closer (docs/method.md, "The young vorticity's core sets
-    the loads").  Asserted: at every station the default exceeds 1.2 times the conical value and
+    default over one chord) brings it closer (docs/method.md, "The bound-on-free core").  Asserted: at every station the default exceeds 1.2 times the conical value and
     the young core lies below the default, within 50 % of the conical value."""
     w, a = _steady_sheet().wing, np.radians(20.0)
     for x in (0.35, 0.5, 0.65, 0.8):

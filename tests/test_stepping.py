@@ -56,7 +56,8 @@ def test_loads_scale_with_density_and_speed_squared():
 def test_mixed_precision_moves_the_loads_by_round_off(rows, sigma_deg):
     """precision="mixed" (the sheets convected with float32 sums) against "double" on a
     separated impulsive start: every step's CN and Cm within 1e-3 of the history's peak and
-    the settled loads (last fifth of 4 chords) within 1e-5 of their size.  Measured: about
+    the settled loads (last fifth of 4 chords) within 1e-5 of the peak (Cm about the mid-chord
+    nearly vanishes on 5 rows).  Measured: about
     2e-6 of the peak on 5 and 10 rows and 4e-4 on 20 rows (whose transient is the most
     sensitive), 1e-6 at steady state."""
     w = vlm.delta_wing(rows=rows)
@@ -66,7 +67,7 @@ def test_mixed_precision_moves_the_loads_by_round_off(rows, sigma_deg):
         d, m = runs[0].coefficients[k], runs[1].coefficients[k]
         assert np.max(np.abs(m - d)) < 1e-3 * np.max(np.abs(d)), k
         n = len(d) // 5
-        assert abs(m[-n:].mean() - d[-n:].mean()) < 1e-5 * abs(d[-n:].mean()), k
+        assert abs(m[-n:].mean() - d[-n:].mean()) < 1e-5 * np.max(np.abs(d)), k
         assert not np.array_equal(m, d)  # the mixed path really ran
     with pytest.raises(ValueError, match="precision"):
         vlm.SolverOptions(precision="single")

@@ -324,14 +324,14 @@ def test_attached_loads_agree_with_the_rate_of_change_of_vortex_impulse(wake_len
     assert np.all(abs(cn_impulse[10:-1] - cn[10:-1]) < 0.03 * cn[-1])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "with the sheet launched from the physical edge the separated loads exceed -rho dI/dt by 30-45 % on 5 rows "
-    "at 25 deg: the free elements are not force-free (docs/method.md, 'Momentum check')"))
 def test_separated_loads_agree_with_the_rate_of_change_of_vortex_impulse():
     """The same momentum check with leading-edge separation, 30 panels, 25 deg, far wake frozen
-    after 2 chords (the default) and kept, within 10 %: -rho dI/dt equals the wing's force only
-    if every free element is force-free, and the frozen rows (moving with the air, not with the
-    local flow) and the cored, discretised sheet are not exactly so."""
+    after 2 chords (the default) and kept, within 10 % from step 15 on: -rho dI/dt equals the
+    wing's force only if every free element is force-free, and the frozen rows (moving with
+    the air, not with the local flow) and the cored, discretised sheet are not exactly so.
+    Measured with the default (sheet-equivalent) bound-on-free core: -7.6 % to +5.7 %; with
+    the free core the loads exceeded -rho dI/dt by 30-45 % (docs/method.md, "Momentum
+    check")."""
     cn, cn_impulse = _loads_and_impulse_cn(True, 25.0, 40)
     assert np.all(abs(cn_impulse[15:-1] - cn[15:-1]) < 0.10 * cn[15:-1])
 
@@ -479,10 +479,12 @@ def test_separated_excess_is_second_order_in_incidence():
     assert excess[1.0] / excess[0.5] >= 3.0, excess
 
 
-def test_separated_loads_fall_with_the_vortex_core():
-    """At a fixed lattice and step the separated loads depend on the vortex core: on 10 rows at
-    20 deg with U dt = c/20, halving the core from 0.05 c to 0.025 c lowers CN by at least 4 %
-    (docs/method.md, "Convergence").  This is why the core must be refined with the lattice."""
+def test_separated_loads_hardly_depend_on_the_vortex_core():
+    """At a fixed lattice and step, with the sheet-equivalent bound-on-free core (a fraction of
+    the core, so it halves with it), the vortex core no longer sets the separated loads: on
+    10 rows at 20 deg with U dt = c/20, halving the core from 0.05 c to 0.025 c moves CN by
+    less than 2 % (measured 0.9286 -> 0.9239; with the free core as the bound-on-free one it
+    fell by more than 4 %, docs/method.md, "Convergence")."""
     a = np.radians(20.0)
     cn = {}
     for core in (0.05, 0.025):
@@ -490,18 +492,18 @@ def test_separated_loads_fall_with_the_vortex_core():
                          options=vlm.SolverOptions(time_step=0.05, core=core / 0.05))
         assert r.steady, core
         cn[core] = r.final()["CN"]
-    assert cn[0.025] < 0.96 * cn[0.05], cn
+    assert abs(cn[0.025] / cn[0.05] - 1.0) < 0.02, cn
 
 
-def test_young_vorticity_core_sets_the_separated_loads():
-    """Of the free vorticity, the young part next to the edge sets the separated loads: there
-    Brown & Michael put the vortex 0.37 local semispans from the edge at 20 deg (J. Aero. Sci.
-    21, 1954; tests/brown_michael.py: 0.092 c at the trailing edge, less forward), where the
-    default core is 0.05 c on 10 rows.  With ``shed_core`` 0.25 the core grows, as a diffusing
-    Lamb-Oseen vortex's, from a quarter of the default at shedding to the default after one
-    chord (docs/method.md, "The young vorticity's core sets the loads").  Asserted: steady, 10
-    and 20 rows within 8 % of each other, 10 rows at least 10 % below the default core; and
-    ``shed_core`` 1 is the default, bitwise, whatever ``core_growth``."""
+def test_young_vorticity_core_hardly_moves_the_loads():
+    """The free vorticity's own core, young or old, hardly moves the separated loads once the
+    wing acts on the sheet with the sheet-equivalent core.  With ``shed_core`` 0.25 the core
+    grows, as a diffusing Lamb-Oseen vortex's, from a quarter of the default at shedding to
+    the default after one chord (Brown & Michael put the vortex 0.37 local semispans from the
+    edge at 20 deg, J. Aero. Sci. 21, 1954, where the default core is 0.05 c on 10 rows).
+    Asserted: steady, 10 rows within 2 % of the default core (measured 0.03 %), 10 and 20
+    rows within 8 % of each other (measured 3 %); and ``shed_core`` 1 is the default,
+    bitwise, whatever ``core_growth``."""
     a = np.radians(20.0)
     young = vlm.SolverOptions(shed_core=0.25)
     cn = {}
@@ -510,7 +512,7 @@ def test_young_vorticity_core_sets_the_separated_loads():
         assert r.steady, rows
         cn[rows] = r.final()["CN"]
     assert abs(cn[10] - cn[20]) < 0.08 * cn[20], cn
-    assert cn[10] < 0.9 * _separated_cn_20(10).final()["CN"], cn
+    assert abs(cn[10] / _separated_cn_20(10).final()["CN"] - 1.0) < 0.02, cn
     w = vlm.delta_wing(rows=5)
     runs = [vlm.simulate(w, vlm.Steady(a), travel=2.0, options=o).coefficients["CN"]
             for o in (vlm.SolverOptions(), vlm.SolverOptions(shed_core=1.0, core_growth=3.0))]
@@ -540,26 +542,25 @@ def test_the_bound_on_free_core_is_a_numerical_length_that_goes_with_the_lattice
     """The core with which the wing's bound segments act on the free sheet (``bound_core``,
     a fraction of a core that shrinks with the row spacing) smears the bound lattice's flow
     round the edge for the young sheet.  Refining the lattice from 10 to 20 rows at 20 deg,
-    the default (the shed core) falls and the singular law (0) rises: they bracket the
-    converged CN and their gap shrinks at about first order in the row spacing (measured
-    0.487 -> 0.266; on 30 / 40 rows 0.147 / 0.099, docs/method.md, "Refinement to 40 rows"),
-    with the centre of pressure of both near conical flow's two thirds.  Mixed precision
-    (loads to 1e-6) keeps the two 20-row runs to about 10 s.  ``bound_core`` None is the
-    shed core, bitwise."""
+    the free core (1) falls and the singular law (0) rises: they bracket the converged CN and
+    their gap shrinks at about first order in the row spacing (measured 0.487 -> 0.266; on
+    30 / 40 rows 0.147 / 0.099, docs/method.md, "Refinement to 40 rows").  The default, the
+    sheet-equivalent core, lies between them and moves by less than 8 % (measured 0.995 ->
+    0.935, against a bracket of 0.91-0.96 from 30-40 rows).  Every centre of pressure lies
+    near conical flow's two thirds.  Mixed precision (loads to 1e-6) keeps the three 20-row
+    runs to about 15 s."""
     cn = {}
     for rows in (10, 20):
-        for law, bound_core in (("default", None), ("singular", 0.0)):
+        for law, bound_core in (("free", 1.0), ("singular", 0.0), ("default", vlm.SolverOptions().bound_core)):
             options = vlm.SolverOptions(bound_core=bound_core, precision="mixed")
             r = vlm.simulate(vlm.delta_wing(rows=rows), vlm.Steady(np.radians(20.0)), travel=8.0, options=options)
             n = len(r.travel) // 5
             c_n, c_m = r.coefficients["CN"][-n:].mean(), r.coefficients["Cm"][-n:].mean()
             cn[law, rows] = c_n
             assert 0.57 < 0.5 - c_m / c_n < 0.63, (law, rows, c_n, c_m)
-    assert cn["default", 20] < cn["default", 10] and cn["singular", 20] > cn["singular", 10], cn
-    assert cn["singular", 20] < cn["default", 20], cn
-    gap = {rows: cn["default", rows] - cn["singular", rows] for rows in (10, 20)}
+    assert cn["free", 20] < cn["free", 10] and cn["singular", 20] > cn["singular", 10], cn
+    gap = {rows: cn["free", rows] - cn["singular", rows] for rows in (10, 20)}
     assert gap[20] < 0.65 * gap[10], gap
-    small = vlm.delta_wing(rows=4)
-    runs = [vlm.simulate(small, vlm.Steady(np.radians(20.0)), travel=1.5, options=o).coefficients["CN"]
-            for o in (vlm.SolverOptions(), vlm.SolverOptions(bound_core=1.0))]
-    assert np.array_equal(*runs)
+    for rows in (10, 20):
+        assert cn["singular", rows] < cn["default", rows] < cn["free", rows], cn
+    assert abs(cn["default", 20] / cn["default", 10] - 1.0) < 0.08, cn

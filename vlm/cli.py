@@ -166,7 +166,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "over one chord of travel (default 1: one core)")
     g.add_argument("--bound-core", type=_non_negative, default=None, metavar="FRACTION",
                    help="core with which the wing's bound segments act on free nodes, as a fraction of --core, "
-                        "in [0, 1] (default: the shed core; 0: the singular law)")
+                        "in [0, 1] (default 1/sqrt(3), the sheet-equivalent core; 0: the singular law; 1: the free core)")
     g.add_argument("--wake-length", type=_positive, default=None, metavar="CHORDS",
                    help="chords of travel a shed row is kept (default 4)")
     g.add_argument("--precision", choices=("double", "mixed"), default=None,

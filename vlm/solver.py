@@ -45,6 +45,10 @@ TRAILING_FRACTION = 1.0 / 3.0
 LAUNCH_ITERATIONS = 30
 LAUNCH_TOLERANCE = 1e-4
 LAUNCH_RELAXATION = 0.5
+#: Default ``SolverOptions.bound_core``: with the default step (one row chord) and core (half
+#: of it) the bound segments act on free nodes with a core of row_chord / sqrt(12), the
+#: root-mean-square half-width of the one-panel strip of vorticity a bound segment stands for.
+SHEET_BOUND_CORE = 1.0 / math.sqrt(3.0)
 
 def _cross(a, b):
     """Row-wise cross product of (..., 3) arrays (np.cross costs more than the arithmetic here)."""
@@ -82,18 +86,18 @@ class SolverOptions:
         Core radius of vorticity when it is shed, as a fraction of ``core``, in (0, 1].  The
         core then grows with the vorticity's age, its square linearly as a diffusing
         Lamb-Oseen vortex's (r_c^2 = r_0^2 + 4 alpha nu t), to ``core`` after ``core_growth``
-        chords of travel, and stays there; bound segments act on free nodes with the shed
-        core unless ``bound_core`` is given.  1 (default): one core for all free vorticity.
-        The young vorticity's core is the one that sets the separated loads on a given
-        lattice (docs/method.md, "The young vorticity's core sets the loads").
-    bound_core : float or None
+        chords of travel, and stays there.  1 (default): one core for all free vorticity.
+    bound_core : float
         Core radius with which the wing's bound segments act on free nodes, as a fraction of
-        ``core``, in [0, 1]; None (default): the shed core (``shed_core`` x ``core``).  0 is
-        the singular law, as the bound lattice acts on its own collocation points.  A core
-        smears the bound lattice's flow round the edge for the young sheet, and the separated
-        loads rise with it; with 0 they converge from below where the default converges from
-        above, the gap shrinking as the row spacing (docs/method.md, "Refinement to 40
-        rows").  The launch velocity on the edge always uses ``core`` (``UnsteadyVLM._launch``).
+        ``core``, in [0, 1].  A bound segment stands for the vorticity of a strip one panel
+        wide; the default, 1/sqrt(3) (``SHEET_BOUND_CORE``), gives with the default step and
+        core a radius of row_chord / sqrt(12), the strip's root-mean-square half-width.  0 is
+        the singular law (as the bound lattice acts on its own collocation points), 1 the
+        free core.  The separated loads rise with it on a given lattice and all three
+        converge to one value as the lattice is refined, 0 from below and 1 from above
+        (their gap falls as the row spacing); the default is the nearest to that value from
+        10 rows on (docs/method.md, "Refinement to 40 rows").  The launch velocity on the
+        edge always uses ``core`` (``UnsteadyVLM._launch``).
     core_growth : float
         Chords of travel over which the core grows from ``shed_core`` x ``core`` to ``core``
         (ages are counted in nominal steps).
@@ -138,7 +142,7 @@ class SolverOptions:
     time_step: float | None = None
     core: float = 0.5
     shed_core: float = 1.0
-    bound_core: float | None = None
+    bound_core: float = SHEET_BOUND_CORE
     core_growth: float = 1.0
     launch_fraction: float = 1.0
     convection: str = "heun"
@@ -164,8 +168,7 @@ class SolverOptions:
         positive("core", 0.0, 100.0, closed_low=True)
         positive("core_growth", 0.0, 1e3)
         positive("shed_core", 0.0, 1.0, closed_high=True)  # a fraction of core
-        if self.bound_core is not None:
-            positive("bound_core", 0.0, 1.0, closed_low=True, closed_high=True)  # a fraction of core
+        positive("bound_core", 0.0, 1.0, closed_low=True, closed_high=True)  # a fraction of core
         positive("launch_fraction", 0.0, 2.0)
         positive("wake_length", 0.0, 1e3)
         positive("rollup_length", 0.0, 1e3)
@@ -251,8 +254,7 @@ class UnsteadyVLM:
         spacing = options.chords_per_step(wing) * c
         self.core_radius = options.core * spacing
         self.shed_core_radius = options.shed_core * self.core_radius
-        self.bound_core_radius = (self.shed_core_radius if options.bound_core is None
-                                  else options.bound_core * self.core_radius)
+        self.bound_core_radius = options.bound_core * self.core_radius
         self.max_rows = max(1, int(np.ceil(options.wake_length / options.chords_per_step(wing) - 1e-9)))
         self.rollup_rows = max(1, int(np.ceil(options.rollup_length / options.chords_per_step(wing) - 1e-9)))
 
