@@ -345,7 +345,34 @@ def trim_glide(system: FlightSystem, *, speed: float | None = None, sigma: float
         xf, uf = (np.asarray(v, dtype=float).reshape(-1) for v in xu)
         return _fail(system, "glide", xf, uf, "glide trim refused: " + _box_message("sigma", sigma, *box["sigma"]),
                      rows, {**dict(zip(names, z0)), "sigma": sigma})
-    return _solve(system, "glide", z, names, units, x, u, lbz, ubz, z0, (3, 5, 11), rows, tol, derived)
+    result = _solve(system, "glide", z, names, units, x, u, lbz, ubz, z0, (3, 5, 11), rows, tol, derived)
+    if not result.success and pitch_input is not None:
+        note = _pitch_balance_note(system, float(result.airdata[0]), pitch_input, (lo_u, hi_u))
+        if note:
+            result = dataclasses.replace(result, message=f"{result.message}; {note}")
+    return result
+
+
+def _pitch_balance_note(system, sigma, pitch_input, bounds):
+    """Why a glide cannot be trimmed, in the user's terms, when the static pitch balance is
+    the cause: the pitch input that would cancel the static pitching moment about the centre
+    of mass, Cm_cg = CN (x_cg - x_cp), lies outside its bounds.  None otherwise."""
+    ac, model = system.aircraft, system.aero.model
+    cm_input = ac.controls.get(pitch_input, {}).get("Cm", 0.0)
+    c = model.evaluate(sigma, 0.0, 0.0, 0.0, 0.0)
+    if cm_input == 0.0 or not abs(c["CN"]) > 1e-9:
+        return None
+    x_cp = model.moment_reference - c["Cm"] / c["CN"]
+    need = -c["CN"] * (ac.cg - x_cp) / cm_input
+    if bounds[0] <= need <= bounds[1]:
+        return None
+    where, move = ("aft of", "forward") if ac.cg > x_cp else ("ahead of", "aft")
+    return (f"at sigma = {math.degrees(sigma):.4g} deg the centre of mass ({ac.cg:.3f} c) lies {where} the tables' "
+            f"centre of pressure ({x_cp:.3f} c), so {pitch_input} would need about {math.degrees(need):+.0f} deg "
+            f"(bounds {math.degrees(bounds[0]):+.0f} to {math.degrees(bounds[1]):+.0f} deg); move the centre of "
+            f"mass {move}, towards {x_cp:.2f} c (--cg, Aircraft.replace(cg=...)), or use tables on a finer lattice "
+            f"(a coarse lattice misplaces the separated centre of pressure: near 0.50 c on 5 rows, 0.60 c from 10 "
+            f"rows on for the AR 1 delta, docs/method.md)")
 
 
 def _spin_problem(system, sigma, coning_rate, rate_box, pitch_input, roll_input, u_fixed, u_box, altitude):

@@ -148,6 +148,23 @@ def test_glide_trim_elevon_matches_moment_balance(flight, tables, aircraft):
     assert res.variables["delta_e"] == pytest.approx(-0.165, rel=0.05)
 
 
+def test_glide_with_the_centre_of_mass_far_aft_says_why(tables, aircraft):
+    """A centre of mass 0.2 c aft of the centre of pressure needs far more elevon than the
+    +-30 deg bounds give: the message names both positions and the elevon the static balance
+    would need, delta_e = CN (x_cg - x_cp) / -Cm_delta_e, and what to change.  A feasible
+    glide carries no such note."""
+    x_cp = fs.centre_of_pressure(aero.TobakSchiffModel(tables), np.radians(25.0))
+    aft = aircraft.replace(cg=x_cp + 0.2)
+    res = trim_glide(fs.FlightSystem(fs.FreeFlight(aft), fs.TableAero(tables, aft)), sigma=np.radians(25.0))
+    assert not res.success
+    cn = aero.TobakSchiffModel(tables).evaluate(np.radians(25.0), 0.0, 0.0, 0.0, 0.0)["CN"]
+    need = np.degrees(cn * 0.2 / 0.10)
+    assert f"centre of mass ({x_cp + 0.2:.3f} c) lies aft of the tables' centre of pressure ({x_cp:.3f} c)" in res.message
+    assert f"about {need:+.0f} deg" in res.message and "move the centre of mass forward" in res.message
+    assert "centre of pressure" not in trim_glide(fs.FlightSystem(fs.FreeFlight(aircraft), fs.TableAero(tables, aircraft)),
+                                                  sigma=np.radians(25.0)).message
+
+
 def test_glide_outside_table_fails_naming_the_bound(flight):
     res = trim_glide(flight, sigma=np.radians(40.0))
     assert not res.success and not res
