@@ -73,6 +73,34 @@ def test_mixed_precision_moves_the_loads_by_round_off(rows, sigma_deg):
         vlm.SolverOptions(precision="single")
 
 
+def test_mirror_halves_the_sums_of_symmetric_flight_and_nothing_else():
+    """``SolverOptions.mirror`` (default): in symmetric flight the port half of the free nodes
+    takes the mirror image of the starboard half's induced velocity.  Against every node
+    summed (mirror=False): the separated 20 deg history agrees to 1e-11 of its peak
+    (round-off), and the lateral coefficients vanish to 1e-14.  A motion with sideslip never
+    engages it (bitwise the same), and one asymmetric step disengages it for good: symmetric
+    steps after a sideslip step agree with the full sums to round-off, which they would not
+    if the asymmetric wake were mirrored."""
+    w = vlm.delta_wing(rows=5)
+    runs = {m: vlm.simulate(w, vlm.Steady(np.radians(20.0)), travel=4.0, options=vlm.SolverOptions(mirror=m))
+            for m in (True, False)}
+    cn = runs[False].coefficients["CN"]
+    assert np.max(np.abs(runs[True].coefficients["CN"] - cn)) < 1e-11 * np.max(np.abs(cn))
+    assert np.max(np.abs(runs[True].coefficients["Cl"])) < 1e-14
+    yawed = [vlm.simulate(w, vlm.Steady(np.radians(20.0), np.radians(5.0)), travel=2.0,
+                          options=vlm.SolverOptions(mirror=m)).coefficients["Cl"] for m in (True, False)]
+    assert np.array_equal(*yawed)
+    histories = []
+    for m in (True, False):
+        solver = vlm.UnsteadyVLM(w, options=vlm.SolverOptions(mirror=m))
+        v, side = body_velocity(1.0, np.radians(20.0), 0.0), body_velocity(1.0, np.radians(20.0), np.radians(10.0))
+        histories.append([solver.step(side if k == 4 else v, np.zeros(3)).coefficients["Cl"] for k in range(15)])
+    assert abs(histories[0][-1]) > 1e-5  # the sideslip step left an asymmetric wake
+    np.testing.assert_allclose(histories[0], histories[1], rtol=1e-9, atol=1e-13)
+    with pytest.raises(ValueError, match="mirror"):
+        vlm.SolverOptions(mirror=1)
+
+
 def test_wake_snapshots_are_taken_where_asked():
     wing = vlm.delta_wing(rows=3)
     run = vlm.simulate(wing, vlm.Steady(np.radians(20)), travel=2.0, snapshots=(0.5, 1.5))

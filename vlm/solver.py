@@ -118,6 +118,13 @@ class SolverOptions:
         (tests/test_stepping.py), but mirror images and runs about another reference point
         no longer agree to round-off, and a flow that amplifies small asymmetries (a slender
         wing near vortex asymmetry) may take another branch.
+    mirror : bool
+        In symmetric flight (no sideslip, roll or yaw rate, every step so far) on a lattice
+        that is its own mirror image, sum the induced velocity of one half of the free nodes
+        and give the other half its mirror image (half the convection's cost; the results
+        agree with the full sums to round-off and are exactly symmetric).  False: always sum
+        every node, so that round-off can seed an asymmetric flow, as in a physical
+        symmetry-breaking study.
     wake_length : float
         Chords of travel a shed row is kept; older rows are dropped (the far wake).
     rollup_length : float
@@ -147,6 +154,7 @@ class SolverOptions:
     launch_fraction: float = 1.0
     convection: str = "heun"
     precision: str = "double"
+    mirror: bool = True
     wake_length: float = 4.0
     rollup_length: float = 2.0
     moment_reference: float = 0.5
@@ -177,6 +185,8 @@ class SolverOptions:
         positive("clearance", 0.0, 100.0, closed_low=True)
         if self.kutta not in ("implicit", "lagged"):
             raise ValueError(f"kutta must be 'lagged' or 'implicit', got {self.kutta!r}")
+        if not isinstance(self.mirror, bool):
+            raise ValueError(f"mirror must be True or False, got {self.mirror!r}")
         if self.precision not in ("double", "mixed"):
             raise ValueError(f"precision must be 'double' or 'mixed', got {self.precision!r}")
         if self.convection not in ("heun", "euler"):
@@ -298,6 +308,7 @@ class UnsteadyVLM:
         np.add.at(self._sep_node_incidence, (np.arange(n_sep), lat.sep_a), 1.0)
         np.add.at(self._sep_node_incidence, (np.arange(n_sep), lat.sep_b), -1.0)
         self._edge_nodes = lat.nodes[lat.sep_nodes]
+        self._init_mirror()
         # Separation-line nodes launched along the flow (leading edges) or by Ansari's rule.
         le = np.zeros(lat.sep_nodes.size, dtype=bool)
         is_le = lat.sep_kind == LEADING
@@ -336,6 +347,23 @@ class UnsteadyVLM:
         )
         self.reset()
 
+    def _init_mirror(self):
+        """Mirror map of the separation-line nodes (y -> -y), if the lattice has one exactly:
+        per free node row (1..max_rows + 1), the flat indices of one half of the nodes, of
+        their images, and whether a node lies on the plane of symmetry."""
+        e = self._edge_nodes
+        image = np.array([int(np.argmin(np.sum((e - e[j] * [1.0, -1.0, 1.0]) ** 2, axis=1))) for j in range(len(e))])
+        self._mirror_ok = bool(self.options.mirror and np.array_equal(e[image], e * [1.0, -1.0, 1.0])
+                               and np.array_equal(image[image], np.arange(len(e))))
+        self._mirrored = False
+        if not self._mirror_ok:
+            return
+        half = np.nonzero(np.arange(len(e)) <= image)[0]
+        offsets = len(e) * np.arange(self.max_rows + 1)[None, :]  # (1, node rows)
+        self._mirror_half = half[:, None] + offsets  # (half nodes, node rows): flat indices
+        self._mirror_image = image[half][:, None] + offsets
+        self._mirror_on_plane = np.broadcast_to((image[half] == half)[:, None], self._mirror_half.shape)
+
     # ------------------------------------------------------------------ state
     def reset(self):
         """Return to rest: no wake, zero circulation."""
@@ -348,6 +376,7 @@ class UnsteadyVLM:
         self.step_count = 0
         self.time = 0.0
         self._last_kinematics = None
+        self._mirrored = self._mirror_ok  # at rest the flow is symmetric (if the lattice is)
         self._dropped_impulse = np.zeros(3)  # impulse of the far-wake rings dropped so far (diagnostic)
 
     @property
@@ -497,8 +526,20 @@ class UnsteadyVLM:
         """
         pts = wake[1 : n_rows + 1].reshape(-1, 3)
         out[: pts.shape[0]] = -(v_b + _cross(omega_b, pts))
-        n_free = min(n_rows, self.rollup_rows) * wake.shape[1]
-        self._add_induced(np.ascontiguousarray(pts[:n_free]), wake, n_rows, out[:n_free], self.bound_core_radius)
+        free_rows = min(n_rows, self.rollup_rows)
+        n_free = free_rows * wake.shape[1]
+        if not self._mirrored:
+            self._add_induced(np.ascontiguousarray(pts[:n_free]), wake, n_rows, out[:n_free], self.bound_core_radius)
+            return out[: pts.shape[0]]
+        # Symmetric flight, symmetric wake: the induced velocity of each node's mirror image
+        # is the mirror image of its own (u_y reversed), so only one half is summed.
+        half, image = self._mirror_half[:, :free_rows].ravel(), self._mirror_image[:, :free_rows].ravel()
+        on_plane = self._mirror_on_plane[:, :free_rows].ravel()
+        induced = np.zeros((half.size, 3))
+        self._add_induced(np.ascontiguousarray(pts[half]), wake, n_rows, induced, self.bound_core_radius)
+        induced[on_plane, 1] = 0.0
+        out[half] += induced
+        out[image[~on_plane]] += induced[~on_plane] * [1.0, -1.0, 1.0]
         return out[: pts.shape[0]]
 
     def _add_induced(self, targets, wake, n_rows, out, bound_core):
@@ -588,6 +629,9 @@ class UnsteadyVLM:
         speed = float(np.linalg.norm(v_b))
         if speed <= 0:
             raise ValueError("step needs a non-zero body speed |v_b|")
+
+        # Symmetric flight so far keeps the wake symmetric (``SolverOptions.mirror``).
+        self._mirrored = self._mirrored and v_b[1] == 0.0 and omega_b[0] == 0.0 and omega_b[2] == 0.0
 
         # 1. Convect free nodes (rows 1..n_rows).
         penetrations = 0
