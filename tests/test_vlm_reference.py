@@ -547,7 +547,7 @@ def test_the_bound_on_free_core_is_a_numerical_length_that_goes_with_the_lattice
     30 / 40 rows 0.147 / 0.099, docs/method.md, "Refinement to 40 rows").  The default, the
     sheet-equivalent core, lies between them and moves by less than 8 % (measured 0.995 ->
     0.935, against a bracket of 0.91-0.96 from 30-40 rows).  Every centre of pressure lies
-    near conical flow's two thirds.  Mixed precision (loads to 1e-6) keeps the three 20-row
+    near conical flow's two thirds.  Mixed precision (loads to 1e-5) keeps the three 20-row
     runs to about 15 s."""
     cn = {}
     for rows in (10, 20):

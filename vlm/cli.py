@@ -171,7 +171,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="chords of travel a shed row is kept (default 4)")
     g.add_argument("--precision", choices=("double", "mixed"), default=None,
                    help="arithmetic of the sheet convection: double (default) or mixed (float32 sums, about "
-                        "2.5 times faster on refined lattices, loads to about 1e-6)")
+                        "2.5 times faster on refined lattices, loads to about 1e-5)")
 
     g = p.add_argument_group("output")
     g.add_argument("--json", action="store_true", help="print machine-readable JSON instead of a table")

@@ -110,14 +110,15 @@ class SolverOptions:
     convection : {"heun", "euler"}
         Time integration of the free-wake nodes.
     precision : {"double", "mixed"}
-        Arithmetic of the free-sheet convection, the bulk of a refined run's cost.  "double"
-        (default): everything in float64.  "mixed": the convection velocities are summed in
-        float32 (``kernels.add_velocity(single=True)``, about 2.5 times faster per
-        interaction); the wing's influences, the launch and the loads stay float64.  Steady
-        loads move by about 1e-6 of their size and histories by less than 1e-3 of their peak
-        (tests/test_stepping.py), but mirror images and runs about another reference point
-        no longer agree to round-off, and a flow that amplifies small asymmetries (a slender
-        wing near vortex asymmetry) may take another branch.
+        Arithmetic of the free vorticity's velocity sums (convection, launch, and the wake's
+        velocity at the collocation and load points), the bulk of a refined run's cost.
+        "double" (default): everything in float64.  "mixed": those sums in float32
+        (``kernels.add_velocity(single=True)``, about 2.5 times faster per interaction); the
+        bound lattice's own influences, the solve and the loads' assembly stay float64.
+        Steady loads move by 1e-6 to 1e-5 of their size and histories by less than 1e-3 of
+        their peak (tests/test_stepping.py), but mirror images and runs about another
+        reference point no longer agree to round-off, and a flow that amplifies small
+        asymmetries (a slender wing near vortex asymmetry) may take another branch.
     mirror : bool
         In symmetric flight (no sideslip, roll or yaw rate, every step so far) on a lattice
         that is its own mirror image, sum the induced velocity of one half of the free nodes
@@ -594,13 +595,14 @@ class UnsteadyVLM:
         g_fixed = b.seg_g[:k].copy()
         g_fixed[moving] = 0.0
         u_fixed = u_kin.copy()
-        kernels.add_velocity(e, b.seg_a[:k], b.seg_b[:k], g_fixed, b.seg_core[:k], u_fixed)
+        kernels.add_velocity(e, b.seg_a[:k], b.seg_b[:k], g_fixed, b.seg_core[:k], u_fixed, self._single)
         for _ in range(LAUNCH_ITERATIONS):
             row1 = wake[1]
             seg_a = [row1[lat.sep_a], wake[0], row1][: 2 + (n_rows > 1)]
             seg_b = [row1[lat.sep_b], row1, wake[2]][: 2 + (n_rows > 1)]
             u = u_fixed.copy()
-            kernels.add_velocity(e, np.concatenate(seg_a), np.concatenate(seg_b), g_moving, core_moving, u)
+            kernels.add_velocity(e, np.concatenate(seg_a), np.concatenate(seg_b), g_moving, core_moving, u,
+                                 self._single)
             change = e + step * u - wake[1, le]
             wake[1, le] += LAUNCH_RELAXATION * change
             if float(np.max(np.abs(change))) < tol:
@@ -676,7 +678,7 @@ class UnsteadyVLM:
         targets = self._col_and_mid if self._lagged else lat.collocation
         u_w = np.zeros_like(targets)
         if k:
-            kernels.add_velocity(targets, b.seg_a[:k], b.seg_b[:k], b.seg_g[:k], b.seg_core[:k], u_w)
+            kernels.add_velocity(targets, b.seg_a[:k], b.seg_b[:k], b.seg_g[:k], b.seg_core[:k], u_w, self._single)
             rhs -= np.sum(u_w[:n_col] * lat.normals, axis=1)
         if self._lagged:
             rhs += self._edge_normal @ b.gamma_wake[0]
@@ -756,7 +758,7 @@ class UnsteadyVLM:
         else:
             k = self._wake_segments(b.wake, self.n_rows, include_newest=True)
             if k:
-                kernels.add_velocity(mid, b.seg_a[:k], b.seg_b[:k], b.seg_g[:k], b.seg_core[:k], vel)
+                kernels.add_velocity(mid, b.seg_a[:k], b.seg_b[:k], b.seg_g[:k], b.seg_core[:k], vel, self._single)
         g_seg = (self._bseg_incidence @ gamma)[: self._n_load_seg]
         f_seg = rho * g_seg[:, None] * _cross(vel, self._bseg_vec)
         if self.separation:
