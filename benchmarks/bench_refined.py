@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -85,6 +86,7 @@ def main(argv=None):
     if rev.returncode:
         ap.error(f"--baseline {args.baseline!r} is not a git revision of {ROOT}")
     baseline = rev.stdout.strip()
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))  # so that the worktree is removed
     results = {"baseline": baseline, "threads": args.threads, "rows": args.rows, "current": {}, "mixed": {}, "base": {}}
     with tempfile.TemporaryDirectory() as tmp:
         tree = os.path.join(tmp, "baseline")
