@@ -57,6 +57,9 @@ def _parser():
     p.add_argument("--shed-core", type=float, default=None, metavar="FRACTION",
                    help="core of newly shed vorticity as a fraction of the core, in (0, 1] "
                         "(vlm.SolverOptions.shed_core; default 1: one core)")
+    p.add_argument("--precision", choices=("double", "mixed"), default=None,
+                   help="arithmetic of the free-vorticity sums (vlm.SolverOptions.precision; mixed: float32, "
+                        "faster on refined lattices, loads to about 1e-5; default double)")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.add_argument("--report", action="store_true", help="also write report.html: one self-contained page (scenarios.report)")
     return p
@@ -89,7 +92,7 @@ def run(args) -> dict:
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
     wing = vlm.delta_wing(args.aspect_ratio, rows=args.rows)
-    chosen = {"shed_core": args.shed_core}
+    chosen = {"shed_core": args.shed_core, "precision": args.precision}
     options = vlm.SolverOptions(**{k: v for k, v in chosen.items() if v is not None})
     separation = not args.attached
     motions = CharacteristicMotions()

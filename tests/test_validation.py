@@ -85,12 +85,14 @@ def test_tables_for_another_wing_are_refused(model):
 
 def test_paper_scenario_end_to_end(tmp_path):
     """python -m scenarios.paper on a reduced case writes every figure it lists and a summary
-    whose errors are small in attached flow."""
+    whose errors are small in attached flow (here with --precision mixed, recorded in the
+    summary's solver options; the report test runs the default double path)."""
     rc = paper.main(["--attached", "--rows", "3", "--sigma-deg", "20", "30", "--psi-deg", "0", "10",
                      "--travel", "8", "--transient", "3", "--no-cache", "--out", str(tmp_path),
-                     "--workers", "1", "--no-progress"])
+                     "--workers", "1", "--no-progress", "--precision", "mixed"])
     assert rc == 0
     summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["solver_options"]["precision"] == "mixed"
     assert [c["case"] for c in summary["cases"]] == [f"fig{i:02d}" for i in range(9, 15)]
     for name in summary["figures"]:
         assert (tmp_path / name).stat().st_size > 1000
