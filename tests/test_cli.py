@@ -146,6 +146,14 @@ def test_plot_and_wake_files(tmp_path, capsys):
         assert str(path) in out
 
 
+def test_crossflow_file(tmp_path, capsys):
+    crossflow = tmp_path / "crossflow.png"
+    code, out, err = run_main([*SMALL, "--sigma-deg", "20", "--crossflow", crossflow], capsys)
+    assert code == 0, err
+    assert crossflow.stat().st_size > 10_000 and crossflow.read_bytes().startswith(PNG_MAGIC)
+    assert f"crossflow picture written to {crossflow}" in out
+
+
 def test_wake_attached_rectangular(tmp_path, capsys):
     wake = tmp_path / "rect_wake.png"
     code, _, err = run_main(["--planform", "rectangular", "--rows", "2", "--columns", "4", "--travel", "1.5",

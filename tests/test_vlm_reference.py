@@ -336,6 +336,33 @@ def test_separated_loads_agree_with_the_rate_of_change_of_vortex_impulse():
     assert np.all(abs(cn_impulse[15:-1] - cn[15:-1]) < 0.10 * cn[15:-1])
 
 
+def test_crossflow_cut_leaves_the_edge_and_rolls_up_over_the_wing():
+    """WakeSnapshot.crossflow at x = 0.5 / 0.8 / 1.0 c, AR 1 delta, 10 rows, 20 deg, 6 chords:
+    each leading-edge sheet's cut starts at its edge (the column shed at the plane: y = s, z
+    = 0), rises above the wing and turns back inboard past its core (a spiral: the cut's
+    y falls below the core's after its highest point); the two sides mirror each other, and
+    the cores are those of UnsteadyVLM.free_vorticity_centroid (the same crossing segments).
+    Measured core at x = c: y / s 0.64, -z / s 0.34, Gamma 0.591 m^2/s."""
+    w = vlm.delta_wing(rows=10)
+    solver = vlm.UnsteadyVLM(w)
+    v = vlm.kinematics.body_velocity(1.0, np.radians(20.0), 0.0)
+    for _ in range(60):
+        solver.step(v, np.zeros(3))
+    snap = vlm.WakeSnapshot(solver.step_count, 6.0, solver.wake_nodes, solver.wake_gamma, solver.lattice.sep_a,
+                            solver.lattice.sep_b, solver.lattice.sep_kind)
+    for x in (0.5, 0.8, 1.0):
+        semispan = x * w.span / 2
+        cut = snap.crossflow((0.5 - x) * w.root_chord)
+        star, port = cut["starboard"], cut["port"]
+        trace, (yc, zc, gamma) = star["trace"] / semispan, star["core"]
+        assert trace[0] == pytest.approx([1.0, 0.0], abs=0.15 / x)  # the newest column, a panel from the plane
+        top = int(np.argmin(trace[:, 1]))
+        assert trace[top, 1] < -0.4 and np.min(trace[top:, 0]) < yc / semispan < np.max(trace[:, 0])
+        assert 0.4 < yc / semispan < 0.9 and 0.2 < -zc / semispan < 0.6 and gamma < 0
+        np.testing.assert_allclose(port["trace"], star["trace"] * [-1.0, 1.0], atol=1e-12)
+        assert solver.free_vorticity_centroid(x * w.root_chord)["starboard"] == pytest.approx(star["core"], rel=1e-12)
+
+
 def test_leading_edge_vortices_sit_above_and_outboard_with_the_right_sense():
     """free_vorticity_centroid at x = 0.75 c, AR 1 delta, 10 rows, 20 deg, 8 chords: the two
     sheets mirror each other (y, z and -gamma, to round-off); the starboard vortex turns

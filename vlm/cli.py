@@ -179,6 +179,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write a PNG of the six coefficient histories and the motion angles vs U t/c")
     g.add_argument("--wake", type=Path, default=None, metavar="PATH",
                    help="write a PNG 3-D picture of the wing and its rolled-up wake at the end of the run")
+    g.add_argument("--crossflow", type=Path, default=None, metavar="PATH",
+                   help="write a PNG of the leading-edge sheets cut by crossflow planes at x/c 0.5, 0.8 and 1 "
+                        "(the spiral and its core) at the end of the run")
     g.add_argument("--progress", action="store_true", help="show a progress bar (tqdm, on stderr)")
     return p
 
@@ -226,7 +229,7 @@ def _check(parser, args):
         err(f"--bound-core must be a fraction of --core in [0, 1], got {args.bound_core:g}")
     if args.wake_length is not None and args.wake_length >= 1e3:
         err(f"--wake-length must be < 1000 chords, got {args.wake_length:g}")
-    for option, path in (("--plot", args.plot), ("--wake", args.wake)):
+    for option, path in (("--plot", args.plot), ("--wake", args.wake), ("--crossflow", args.crossflow)):
         if path is None:
             continue
         if path.exists() and path.is_dir():
@@ -290,7 +293,7 @@ def _wake_steps(args, wing, options):
     step from there on is kept, when that fits in a modest amount of memory; otherwise none
     is kept and :func:`main` replays the run to its last step.
     """
-    if args.wake is None:
+    if args.wake is None and args.crossflow is None:
         return ()
     per_step = options.chords_per_step(wing)
     n_max = int(np.ceil((args.travel if args.travel is not None else args.max_travel) / per_step - 1e-9))
@@ -344,10 +347,10 @@ def _table(report, motion_text):
         value = f"{report['coefficients'][k]:+.6f}".replace("-0.000000", "+0.000000")
         lines.append(f"  {k:<3} {_COEFFICIENT_NAMES[k]:<28} {value}")
     if report["settings"]["separation"]:
-        lines.append("  note: separated loads depend on the vortex core and over-predict measured ones with the")
-        lines.append("        default core; --shed-core 0.25 brings them closer (docs/method.md, 'Status of the")
-        lines.append("        separated solution')")
-    for key, what in (("plot", "histories"), ("wake", "wake picture")):
+        lines.append("  note: converged separated loads over-predict measured ones by about 20 %, and 5 rows do not")
+        lines.append("        resolve them (AR 1 delta at 20 deg: CN 1.14 on 5 rows, 0.94 from 20 on; docs/method.md,")
+        lines.append("        'Status of the separated solution')")
+    for key, what in (("plot", "histories"), ("wake", "wake picture"), ("crossflow", "crossflow picture")):
         if key in report["files"]:
             lines.append(f"  {what} written to {report['files'][key]}")
     return "\n".join(lines)
@@ -382,7 +385,7 @@ def main(argv=None) -> int:
         result = simulate(wing, motion, travel=args.travel, snapshots=_wake_steps(args, wing, options), **run)
         wall = time.perf_counter() - start
         snap = None
-        if args.wake is not None:
+        if args.wake is not None or args.crossflow is not None:
             last = result.snapshots[-1] if result.snapshots else None
             if last is not None and last.step == result.time.size:
                 snap = last
@@ -399,8 +402,11 @@ def main(argv=None) -> int:
     files = {}
     if args.plot is not None:
         files["plot"] = str(plotting.plot_histories(result, args.plot))
-    if snap is not None:
+    if snap is not None and args.wake is not None:
         files["wake"] = str(plotting.plot_wake(snap, wing, options.moment_reference, args.wake, title=motion_text))
+    if snap is not None and args.crossflow is not None:
+        files["crossflow"] = str(plotting.plot_crossflow(snap, wing, options.moment_reference, args.crossflow,
+                                                         title=motion_text))
 
     report = {
         "coefficients": result.final(),

@@ -9,6 +9,8 @@ matplotlib is imported only when a picture is drawn.
 * :func:`plot_wake` - a 3-D view of the wing and its free vortex sheets at one step, like
   Fig. 3 of Katz & Schiff: leading-edge sheets and trailing-edge wake in different colours,
   z flipped so that "up" is up, equal scales on the three axes.
+* :func:`plot_crossflow` - the leading-edge sheets cut by crossflow planes at a few chord
+  stations: the spiral over the wing and its circulation-weighted core.
 """
 
 from __future__ import annotations
@@ -231,4 +233,68 @@ def plot_wake(snapshot, wing, moment_reference_x, path, title: str | None = None
         f"{head}{wing.name}: wake after {snapshot.travel:.3g} chords (step {snapshot.step}, {n_rows} rows), body axes",
         fontsize=10,
     )
+    return _save(fig, path)
+
+
+def plot_crossflow(snapshot, wing, moment_reference_x, path, stations=(0.5, 0.8, 1.0),
+                   title: str | None = None) -> Path:
+    """Draw the leading-edge sheets where they cross planes normal to the root chord; return
+    ``path``.
+
+    Parameters
+    ----------
+    snapshot : vlm.WakeSnapshot
+        Wake node rows in body axes (origin at the moment reference point, z down), m.
+    wing : vlm.Wing
+        The planform.
+    moment_reference_x : float
+        Position of the moment reference point aft of the apex in root chords
+        (``SolverOptions.moment_reference``).
+    path : str or Path
+        Output file; the format follows the extension (PNG when there is none).
+    stations : sequence of float
+        The planes, x / c aft of the apex (one panel each).
+    title : str, optional
+        First title line; the travel is always added.
+
+    Each panel shows, in units of the local semispan s (the planform's half-width at the
+    station; the root semispan aft of the wing), y / s to starboard and -z / s up: the wing's
+    section, each sheet's cut (:meth:`vlm.WakeSnapshot.crossflow`: from the edge inward in
+    the order the sheet left the edge, so a rolled-up sheet shows as a spiral) and the
+    circulation-weighted centroid of all free vorticity crossing the plane on each side.
+    """
+    c = wing.root_chord
+    xs = np.asarray(stations, dtype=float).reshape(-1)
+    if xs.size == 0 or not np.all(np.isfinite(xs)) or np.any(xs <= 0.0):
+        raise ValueError(f"stations must be x / c > 0 aft of the apex, got {stations!r}")
+    fig = _new_figure((4.2 * xs.size, 4.2))
+    axes = fig.subplots(1, xs.size, squeeze=False)[0]
+    y = np.linspace(-wing.span, wing.span, 4001)
+    for ax, x in zip(axes, xs):
+        inside = wing.contains(np.full(y.size, -x * c), y)
+        semispan = float(np.max(np.abs(y[inside]))) if np.any(inside) else 0.5 * wing.span
+        if np.any(inside):
+            ax.plot([-1.0, 1.0], [0.0, 0.0], color="k", lw=2.5, label="wing")
+        cut = snapshot.crossflow((moment_reference_x - x) * c)
+        for side in ("starboard", "port"):
+            trace, (yc, zc, gamma) = cut[side]["trace"], cut[side]["core"]
+            if trace.size:
+                ax.plot(trace[:, 0] / semispan, -trace[:, 1] / semispan, "o-", color=SHEET_STYLE[LEADING][0],
+                        ms=2.5, lw=1.0, label="leading-edge sheet" if side == "starboard" else None)
+            if np.isfinite(yc):
+                ax.plot(yc / semispan, -zc / semispan, "x", color="tab:red", ms=9, mew=2,
+                        label="circulation centroid" if side == "starboard" else None)
+                ax.annotate(f"Gamma {abs(gamma):.3g}", (yc / semispan, -zc / semispan), textcoords="offset points",
+                            xytext=(0, 8), ha="center", fontsize=7)
+        ax.set_aspect("equal")
+        ax.set_xlim(-1.5, 1.5)
+        ax.set_ylim(-0.5, 1.5)
+        ax.grid(True, alpha=0.3)
+        ax.set_xlabel("y / s (starboard) [-]")
+        ax.set_title(f"x / c = {x:.3g} (s = {semispan / c:.3g} c)", fontsize=9)
+    axes[0].set_ylabel("-z / s (up) [-]")
+    axes[0].legend(loc="upper left", fontsize=7)
+    head = title + "\n" if title else ""
+    fig.suptitle(f"{head}{wing.name}: crossflow cuts after {snapshot.travel:.3g} chords (step {snapshot.step})",
+                 fontsize=10)
     return _save(fig, path)

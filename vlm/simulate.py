@@ -6,10 +6,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .geometry import Wing
+from .geometry import LEADING, Wing
 from .kinematics import body_rates, body_velocity
 from .motion import Motion
-from .solver import COEFFICIENTS, SolverOptions, UnsteadyVLM
+from .solver import COEFFICIENTS, SolverOptions, UnsteadyVLM, circulation_centroids, streamwise_crossings
 
 
 @dataclass(frozen=True, eq=False)
@@ -23,6 +23,34 @@ class WakeSnapshot:
     sep_a: np.ndarray  # (n_sep,) node columns of each separation segment
     sep_b: np.ndarray
     sep_kind: np.ndarray
+
+    def crossflow(self, plane_x: float) -> dict:
+        """The leading-edge sheets where they cross the crossflow plane x_B = ``plane_x`` (m).
+
+        Returns, for ``"starboard"`` (y > 0) and ``"port"`` (y < 0):
+        ``"trace"``, the (k, 2) points (y, z) in body axes (m) where the sheet's node columns
+        cross the plane, in the order the columns leave the edge from the plane forward to the
+        apex (the cut of the sheet from its edge inward: a spiral once it rolls up); and
+        ``"core"``, ``(y, z, gamma)``: the net circulation of every free sheet crossing the
+        plane along +x_B (m^2/s) and its weighted centroid (m), as
+        :meth:`UnsteadyVLM.free_vorticity_centroid`.
+        """
+        n_q = self.nodes.shape[1]
+        incidence = np.zeros((self.sep_a.size, n_q))
+        np.add.at(incidence, (np.arange(self.sep_a.size), self.sep_a), 1.0)
+        np.add.at(incidence, (np.arange(self.sep_a.size), self.sep_b), -1.0)
+        p, hit, gx = streamwise_crossings(self.nodes, self.gamma @ incidence, float(plane_x))
+        cores = circulation_centroids(p, gx)
+        leading = self.sep_kind == LEADING
+        columns = np.unique(np.concatenate([self.sep_a[leading], self.sep_b[leading]]))
+        edge = self.nodes[0]
+        out = {}
+        for side, sign in (("starboard", 1.0), ("port", -1.0)):
+            cols = columns[(sign * edge[columns, 1] > 0.0) & hit[:, columns].any(axis=0)]
+            cols = cols[np.argsort(edge[cols, 0])]  # from the plane forward to the apex
+            first = np.argmax(hit[:, cols], axis=0)
+            out[side] = {"trace": p[first, cols][:, 1:3].reshape(-1, 2), "core": cores[side]}
+        return out
 
 
 @dataclass(frozen=True, eq=False)

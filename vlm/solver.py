@@ -57,6 +57,35 @@ def _cross(a, b):
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
+def streamwise_crossings(nodes, stream_gamma, plane_x):
+    """Where the free sheets' streamwise segments cross the crossflow plane x = ``plane_x``.
+
+    ``nodes``: (rows + 1, n_q, 3) wake node rows, body axes (m); the streamwise segment of
+    column j between rows r and r + 1 has circulation ``stream_gamma[r, j]`` (m^2/s).
+    Returns the crossing points (rows, n_q, 3), whether each segment crosses, and its
+    circulation along +x_B (0 where it does not cross).
+    """
+    a, b = nodes[:-1], nodes[1:]
+    dx = b[..., 0] - a[..., 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (plane_x - a[..., 0]) / dx
+    hit = (t >= 0.0) & (t < 1.0) & (dx != 0.0)
+    p = a + np.where(hit, t, 0.0)[..., None] * (b - a)
+    return p, hit, np.where(hit, stream_gamma * np.sign(dx), 0.0)
+
+
+def circulation_centroids(points, gamma_x) -> dict:
+    """Net circulation along +x_B and its weighted centroid (y, z) of each half (starboard
+    y > 0, port y < 0) of the crossing points of :func:`streamwise_crossings`; NaN where none."""
+    out = {"starboard": (math.nan, math.nan, 0.0), "port": (math.nan, math.nan, 0.0)}
+    for side, sel in (("starboard", points[..., 1] > 0.0), ("port", points[..., 1] < 0.0)):
+        wgt = np.where(sel, gamma_x, 0.0)
+        total = float(wgt.sum())
+        if total != 0.0:
+            out[side] = (float((wgt * points[..., 1]).sum() / total), float((wgt * points[..., 2]).sum() / total), total)
+    return out
+
+
 class VLMDivergenceError(RuntimeError):
     """A run blew up: names the step and the quantity that went wrong."""
 
@@ -414,22 +443,10 @@ class UnsteadyVLM:
         out = {"starboard": (math.nan, math.nan, 0.0), "port": (math.nan, math.nan, 0.0)}
         if n == 0:
             return out
-        w = self._buf.wake[: n + 1]
         g = self._buf.gamma_wake[:n] @ self._sep_node_incidence  # (n, n_q): streamwise segment circulations
-        a, b = w[:-1], w[1:]
         plane = self.options.moment_reference * self.wing.root_chord - x
-        dx = b[..., 0] - a[..., 0]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (plane - a[..., 0]) / dx
-        hit = (t >= 0.0) & (t < 1.0) & (dx != 0.0)
-        p = a + np.where(hit, t, 0.0)[..., None] * (b - a)
-        gx = np.where(hit, g * np.sign(dx), 0.0)
-        for side, sel in (("starboard", p[..., 1] > 0.0), ("port", p[..., 1] < 0.0)):
-            wgt = np.where(sel, gx, 0.0)
-            total = float(wgt.sum())
-            if total != 0.0:
-                out[side] = (float((wgt * p[..., 1]).sum() / total), float((wgt * p[..., 2]).sum() / total), total)
-        return out
+        p, _, gx = streamwise_crossings(self._buf.wake[: n + 1], g, plane)
+        return circulation_centroids(p, gx)
 
     def vortex_impulse(self, include_dropped: bool = True) -> np.ndarray:
         """Vortex impulse per unit density of the bound and free rings, body axes, m^4/s.
