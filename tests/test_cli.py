@@ -154,6 +154,14 @@ def test_crossflow_file(tmp_path, capsys):
     assert f"crossflow picture written to {crossflow}" in out
 
 
+def test_loading_file(tmp_path, capsys):
+    loading = tmp_path / "loading.png"
+    code, out, err = run_main([*SMALL, "--sigma-deg", "20", "--loading", loading], capsys)
+    assert code == 0, err
+    assert loading.stat().st_size > 10_000 and loading.read_bytes().startswith(PNG_MAGIC)
+    assert f"spanwise loading written to {loading}" in out
+
+
 def test_wake_attached_rectangular(tmp_path, capsys):
     wake = tmp_path / "rect_wake.png"
     code, _, err = run_main(["--planform", "rectangular", "--rows", "2", "--columns", "4", "--travel", "1.5",

@@ -363,6 +363,34 @@ def test_crossflow_cut_leaves_the_edge_and_rolls_up_over_the_wing():
         assert solver.free_vorticity_centroid(x * w.root_chord)["starboard"] == pytest.approx(star["core"], rel=1e-12)
 
 
+def test_spanwise_loading_sums_to_cn_and_is_elliptic_in_attached_flow():
+    """UnsteadyVLM.spanwise_loading, AR 1 delta, 10 rows, 6 chords.  Its mean over the span is
+    CN (to round-off) and it is mirror symmetric in symmetric flight.  Attached at 5 deg it
+    follows slender-wing theory's elliptic loading (R. T. Jones, NACA Report 835, 1946:
+    c_n c proportional to sqrt(1 - eta^2), averaged over each strip) within 7 % on the
+    inner eight strips (measured 1.6-5.3 %; the tip strips hold the edge triangles).  Separated
+    at 20 deg (the vortex lift) it lies above the attached loading at that incidence over the
+    inner 60 % of the span."""
+    w = vlm.delta_wing(rows=10)
+    loads = {}
+    for sep, deg in ((False, 5.0), (False, 20.0), (True, 20.0)):
+        solver = vlm.UnsteadyVLM(w, separation=sep)
+        v = vlm.kinematics.body_velocity(1.0, np.radians(deg), 0.0)
+        for _ in range(60):
+            cn = solver.step(v, np.zeros(3)).coefficients["CN"]
+        eta, load = solver.spanwise_loading()
+        assert eta.size == 10 and load.mean() == pytest.approx(cn, rel=1e-12)
+        np.testing.assert_allclose(load, load[::-1], rtol=1e-9)
+        loads[sep, deg] = load
+    edges = np.linspace(-1.0, 1.0, 11)
+    primitive = (edges * np.sqrt(1.0 - edges**2) + np.arcsin(edges)) / 2.0
+    elliptic = loads[False, 5.0].mean() * 4.0 / np.pi * np.diff(primitive) / np.diff(edges)
+    assert np.all(np.abs(loads[False, 5.0][1:-1] / elliptic[1:-1] - 1.0) < 0.07)
+    assert np.all(loads[True, 20.0][2:-2] > loads[False, 20.0][2:-2])
+    with pytest.raises(ValueError, match="bins"):
+        solver.spanwise_loading(0)
+
+
 def test_leading_edge_vortices_sit_above_and_outboard_with_the_right_sense():
     """free_vorticity_centroid at x = 0.75 c, AR 1 delta, 10 rows, 20 deg, 8 chords: the two
     sheets mirror each other (y, z and -gamma, to round-off); the starboard vortex turns

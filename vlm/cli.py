@@ -182,6 +182,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--crossflow", type=Path, default=None, metavar="PATH",
                    help="write a PNG of the leading-edge sheets cut by crossflow planes at x/c 0.5, 0.8 and 1 "
                         "(the spiral and its core) at the end of the run")
+    g.add_argument("--loading", type=Path, default=None, metavar="PATH",
+                   help="write a PNG of the spanwise loading at the end of the run (a separated run beside the "
+                        "same motion in attached flow)")
     g.add_argument("--progress", action="store_true", help="show a progress bar (tqdm, on stderr)")
     return p
 
@@ -229,7 +232,8 @@ def _check(parser, args):
         err(f"--bound-core must be a fraction of --core in [0, 1], got {args.bound_core:g}")
     if args.wake_length is not None and args.wake_length >= 1e3:
         err(f"--wake-length must be < 1000 chords, got {args.wake_length:g}")
-    for option, path in (("--plot", args.plot), ("--wake", args.wake), ("--crossflow", args.crossflow)):
+    for option, path in (("--plot", args.plot), ("--wake", args.wake), ("--crossflow", args.crossflow),
+                         ("--loading", args.loading)):
         if path is None:
             continue
         if path.exists() and path.is_dir():
@@ -350,7 +354,8 @@ def _table(report, motion_text):
         lines.append("  note: converged separated loads over-predict measured ones by about 20 %, and 5 rows do not")
         lines.append("        resolve them (AR 1 delta at 20 deg: CN 1.14 on 5 rows, 0.94 from 20 on; docs/method.md,")
         lines.append("        'Status of the separated solution')")
-    for key, what in (("plot", "histories"), ("wake", "wake picture"), ("crossflow", "crossflow picture")):
+    for key, what in (("plot", "histories"), ("wake", "wake picture"), ("crossflow", "crossflow picture"),
+                      ("loading", "spanwise loading")):
         if key in report["files"]:
             lines.append(f"  {what} written to {report['files'][key]}")
     return "\n".join(lines)
@@ -393,6 +398,12 @@ def main(argv=None) -> int:
                 replay = simulate(wing, motion, travel=float(result.travel[-1]), snapshots=[float(result.travel[-1])],
                                   **{**run, "progress": False})
                 snap = replay.snapshots[-1]
+        loading = None
+        if args.loading is not None:
+            loading = {"separated" if not args.attached else "attached": result}
+            if not args.attached:
+                attached = {**run, "separation": False, "progress": False}
+                loading["attached"] = simulate(wing, motion, travel=float(result.travel[-1]), **attached)
     except ValueError as exc:
         return _error(exc, 2)
     except VLMDivergenceError as exc:
@@ -404,6 +415,8 @@ def main(argv=None) -> int:
         files["plot"] = str(plotting.plot_histories(result, args.plot))
     if snap is not None and args.wake is not None:
         files["wake"] = str(plotting.plot_wake(snap, wing, options.moment_reference, args.wake, title=motion_text))
+    if loading is not None:
+        files["loading"] = str(plotting.plot_spanwise_loading(loading, args.loading, title=motion_text))
     if snap is not None and args.crossflow is not None:
         files["crossflow"] = str(plotting.plot_crossflow(snap, wing, options.moment_reference, args.crossflow,
                                                          title=motion_text))

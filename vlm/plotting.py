@@ -11,6 +11,8 @@ matplotlib is imported only when a picture is drawn.
   z flipped so that "up" is up, equal scales on the three axes.
 * :func:`plot_crossflow` - the leading-edge sheets cut by crossflow planes at a few chord
   stations: the spiral over the wing and its circulation-weighted core.
+* :func:`plot_spanwise_loading` - the spanwise distribution of the normal force of one or
+  more runs (separated against attached).
 """
 
 from __future__ import annotations
@@ -296,5 +298,32 @@ def plot_crossflow(snapshot, wing, moment_reference_x, path, stations=(0.5, 0.8,
     axes[0].legend(loc="upper left", fontsize=7)
     head = title + "\n" if title else ""
     fig.suptitle(f"{head}{wing.name}: crossflow cuts after {snapshot.travel:.3g} chords (step {snapshot.step})",
+                 fontsize=10)
+    return _save(fig, path)
+
+
+def plot_spanwise_loading(results, path, title: str | None = None) -> Path:
+    """Draw the spanwise loading c_n c / c_mean against eta = 2 y / b at the last step of each
+    run (``VLMResult.spanwise``, one strip per chordwise row); return ``path``.
+
+    ``results``: a mapping label -> :class:`vlm.VLMResult`.  Each run is drawn as steps (one
+    value per strip) with its CN, the strips' mean, in the legend.
+    """
+    fig = _new_figure((7.0, 4.2))
+    ax = fig.add_subplot()
+    for label, result in results.items():
+        if result.spanwise is None:
+            raise ValueError(f"run {label!r} has no spanwise loading")
+        eta, load = result.spanwise
+        edges = np.concatenate([[eta[0] - 0.5 * (eta[1] - eta[0]) if eta.size > 1 else -1.0],
+                                0.5 * (eta[1:] + eta[:-1]), [eta[-1] + 0.5 * (eta[-1] - eta[-2]) if eta.size > 1 else 1.0]])
+        ax.stairs(load, edges, lw=1.8, label=f"{label} (CN {result.final()['CN']:.3f})")
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_xlim(-1.0, 1.0)
+    ax.set_xlabel("eta = 2 y / b (starboard) [-]")
+    ax.set_ylabel("c_n c / c_mean [-]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title((title + "\n" if title else "") + "spanwise loading at the last step (mean over the span = CN)",
                  fontsize=10)
     return _save(fig, path)

@@ -66,6 +66,8 @@ class VLMResult:
     penetrations : (n,) free nodes reflected off the wing that step.
     steady : bool or None; for runs stopped on a steady-state test, whether it was met.
     snapshots : list of WakeSnapshot (those asked for).
+    spanwise : ``(eta, cn_c)`` at the last step, :meth:`UnsteadyVLM.spanwise_loading`
+        (one strip per chordwise row).
     """
 
     wing: Wing
@@ -86,6 +88,7 @@ class VLMResult:
     penetrations: np.ndarray
     steady: bool | None = None
     snapshots: list = field(default_factory=list)
+    spanwise: tuple | None = None
 
     def final(self) -> dict:
         """The six coefficients at the last step."""
@@ -207,4 +210,5 @@ def simulate(
         penetrations=np.array(penetrations, dtype=int),
         steady=steady,
         snapshots=kept,
+        spanwise=solver.spanwise_loading() if n else None,
     )

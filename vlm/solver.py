@@ -781,9 +781,48 @@ class UnsteadyVLM:
         if self.separation:
             f_seg[:, :2] = 0.0  # separated edges: no leading-edge suction, normal force only
         f_unst = -rho * ((gamma - gamma_old) / dt)[:, None] * lat.ring_area
+        self._last_normal_forces = (-f_seg[:, 2], -f_unst[:, 2], self._reference_force(np.linalg.norm(v_b)))
         force = f_seg.sum(axis=0) + f_unst.sum(axis=0)
         moment = _cross(mid, f_seg).sum(axis=0) + _cross(lat.ring_centroid, f_unst).sum(axis=0)
         return force, moment
+
+    def spanwise_loading(self, bins: int | None = None) -> tuple:
+        """Spanwise distribution of the normal force at the last step.
+
+        The normal force of every load-carrying segment (spread evenly over its spanwise
+        extent) and every ring's unsteady term (at its centroid) is summed over ``bins`` equal
+        strips of the span and divided by the strip's width: N'(y), N/m.  A point on a strip
+        boundary is shared equally between its two strips, so that a symmetric flow gives a
+        symmetric loading.  Returned as ``(eta, cn_c)``: the strips'
+        centres eta = 2 y / b and c_n c / c_mean = N' / (q c_mean) with c_mean = S / b, whose
+        mean over the strips is CN (its integral over eta in [-1, 1] is 2 CN).  Default
+        ``bins``: one strip per chordwise row (finer strips alias the lattice's segments).
+        """
+        if bins is None:
+            bins = max(1, round(self.wing.root_chord / self.wing.row_chord))
+        if isinstance(bins, bool) or not isinstance(bins, int) or not 1 <= bins <= 10_000:
+            raise ValueError(f"bins must be an integer in [1, 10000], got {bins!r}")
+        if self.step_count == 0:
+            raise ValueError("spanwise_loading needs at least one step")
+        f_seg, f_ring, q_area = self._last_normal_forces
+        semispan = 0.5 * self.wing.span
+        edges = np.linspace(-1.0, 1.0, bins + 1)
+        edges = 0.5 * (edges - edges[::-1])  # exactly antisymmetric
+        ya = (self._bseg_mid[:, 1] - 0.5 * self._bseg_vec[:, 1]) / semispan
+        yb = (self._bseg_mid[:, 1] + 0.5 * self._bseg_vec[:, 1]) / semispan
+        lo, hi = np.minimum(ya, yb), np.maximum(ya, yb)
+        spread = hi - lo > 1e-12
+        overlap = np.clip(np.minimum(hi[spread, None], edges[None, 1:]) - np.maximum(lo[spread, None], edges[None, :-1]),
+                          0.0, None)
+        total = (f_seg[spread, None] * overlap / (hi - lo)[spread, None]).sum(axis=0)
+        points = np.concatenate([lo[~spread], self.lattice.ring_centroid[:, 1] / semispan])
+        weights = np.concatenate([f_seg[~spread], f_ring])
+        for shift in (-1e-9, 1e-9):  # a point on a boundary (to round-off): half to each strip
+            k = np.clip(np.searchsorted(edges, points + shift, side="right") - 1, 0, bins - 1)
+            total += np.bincount(k, weights=0.5 * weights, minlength=bins)
+        width = 2.0 * semispan / bins
+        c_mean = self.wing.area / self.wing.span
+        return 0.5 * (edges[1:] + edges[:-1]), total / width / (q_area / self.wing.area * c_mean)
 
     def _reference_force(self, speed) -> float:
         """Dynamic pressure times wing area at airspeed ``speed``, N (the coefficients' divisor)."""
