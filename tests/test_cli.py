@@ -146,20 +146,13 @@ def test_plot_and_wake_files(tmp_path, capsys):
         assert str(path) in out
 
 
-def test_crossflow_file(tmp_path, capsys):
-    crossflow = tmp_path / "crossflow.png"
-    code, out, err = run_main([*SMALL, "--sigma-deg", "20", "--crossflow", crossflow], capsys)
+@pytest.mark.parametrize(("option", "what"), [("--crossflow", "crossflow picture"), ("--loading", "spanwise loading")])
+def test_separated_flow_pictures(tmp_path, capsys, option, what):
+    path = tmp_path / "picture.png"
+    code, out, err = run_main([*SMALL, "--sigma-deg", "20", option, path], capsys)
     assert code == 0, err
-    assert crossflow.stat().st_size > 10_000 and crossflow.read_bytes().startswith(PNG_MAGIC)
-    assert f"crossflow picture written to {crossflow}" in out
-
-
-def test_loading_file(tmp_path, capsys):
-    loading = tmp_path / "loading.png"
-    code, out, err = run_main([*SMALL, "--sigma-deg", "20", "--loading", loading], capsys)
-    assert code == 0, err
-    assert loading.stat().st_size > 10_000 and loading.read_bytes().startswith(PNG_MAGIC)
-    assert f"spanwise loading written to {loading}" in out
+    assert path.stat().st_size > 10_000 and path.read_bytes().startswith(PNG_MAGIC)
+    assert f"{what} written to {path}" in out
 
 
 def test_wake_attached_rectangular(tmp_path, capsys):
