@@ -7,8 +7,9 @@ Katz & Schiff's procedure, end to end:
 2. run the six complex motions of the paper's Figs. 9-14 (``aero.validation.paper_cases``)
    directly with the VLM and through the model;
 3. write, into ``--out``: ``tables.npz``; figures in the manner of the paper's Fig. 5 (Fourier
-   reduction of a pitch oscillation), Figs. 6-8 (the terms against sigma) and Figs. 9-14
-   (model against direct histories); and ``summary.json`` (errors per case and coefficient
+   reduction of a pitch oscillation), Figs. 6-8 (the terms against sigma), Figs. 9-14
+   (model against direct histories) and, with separation, the leading-edge sheets of a steady
+   run at 25 deg (crossflow cuts, spanwise loading beside attached flow); and ``summary.json`` (errors per case and coefficient
    after the start-up transient, the window, the settings, wall times, the code version).
 
 Exit status 0 on success, 2 on bad arguments, 3 when a VLM run diverges.
@@ -24,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 import vlm
+from vlm import plotting as vlm_plotting
 from aero import validation
 from aero.build import build_tables, default_cache_dir
 from aero.characteristic import (
@@ -63,6 +65,20 @@ def _parser():
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.add_argument("--report", action="store_true", help="also write report.html: one self-contained page (scenarios.report)")
     return p
+
+
+def _sheet_figures(out, wing, options, sigma_deg=25.0, travel=8.0):
+    """The leading-edge sheets of a steady separated run at ``sigma_deg`` after ``travel``
+    chords: crossflow cuts at x/c 0.5, 0.8, 1 and the spanwise loading beside attached flow."""
+    motion = vlm.Steady(np.radians(sigma_deg))
+    separated = vlm.simulate(wing, motion, travel=travel, options=options, snapshots=[travel])
+    attached = vlm.simulate(wing, motion, travel=travel, options=options, separation=False)
+    title = f"steady, sigma = {sigma_deg:g} deg"
+    vlm_plotting.plot_crossflow(separated.snapshots[-1], wing, options.moment_reference, out / "sheet_crossflow.png",
+                                title=title)
+    vlm_plotting.plot_spanwise_loading({"separated": separated, "attached": attached}, out / "spanwise_loading.png",
+                                       title=title)
+    return ["sheet_crossflow.png", "spanwise_loading.png"]
 
 
 def _fourier_example(out, wing, motions, options, separation, tables):
@@ -113,6 +129,8 @@ def run(args) -> dict:
         figures.terms_figure(out / name, tables, k)
         written.append(name)
     written.append(_fourier_example(out, wing, motions, options, separation, tables))
+    if separation:
+        written += _sheet_figures(out, wing, options)
 
     t1 = time.perf_counter()
     cases = validation.paper_cases(wing, travel=args.travel, transient=args.transient)

@@ -102,6 +102,15 @@ def test_paper_scenario_end_to_end(tmp_path):
         assert c["rms"]["CN"] < 0.01
 
 
+def test_paper_scenario_draws_the_sheets_of_a_separated_run(tmp_path):
+    """With separation the scenario adds the leading-edge sheets of a steady run (crossflow
+    cuts and the spanwise loading beside attached flow) to its figures and the report."""
+    names = paper._sheet_figures(tmp_path, vlm.delta_wing(rows=3), vlm.SolverOptions(), travel=2.0)
+    assert names == ["sheet_crossflow.png", "spanwise_loading.png"]
+    for name in names:
+        assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
 def test_paper_scenario_bad_input_exit_code(tmp_path, capsys):
     rc = paper.main(["--attached", "--rows", "3", "--sigma-deg", "30", "20", "--no-cache", "--out", str(tmp_path),
                      "--no-progress"])
