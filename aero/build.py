@@ -145,12 +145,33 @@ def default_executor(workers: int | None = None, numba_threads: int = 1) -> cf.P
 
     'spawn', not 'fork': forking after numba's threaded kernels have run kills workers with GNU
     OpenMP (docs/traps.md).  Each worker runs ``numba_threads`` numba threads.
-    As with any spawn pool, a script that builds tables must guard its entry point with
-    ``if __name__ == "__main__":``.
+    As with any spawn pool, a script that uses it must guard its entry point with
+    ``if __name__ == "__main__":``; :func:`build_tables` builds in-process instead of starting
+    one for a script that does not (:func:`unguarded_main_script`).
     """
     workers = (os.cpu_count() or 1) if workers is None else workers
     return cf.ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
                                   initializer=_init_worker, initargs=(numba_threads,))
+
+
+def unguarded_main_script() -> str | None:
+    """The path of the running ``__main__`` script if a spawn pool would re-run it in every
+    worker: a script file with no top-level ``if __name__ == "__main__":`` block.  None for a
+    guarded script, an interactive session, a notebook or ``python -c`` (nothing to re-run)."""
+    import ast
+
+    path = getattr(sys.modules.get("__main__"), "__file__", None)
+    if not path or not os.path.isfile(path):
+        return None
+    try:
+        with open(path, encoding="utf-8") as f:
+            tree = ast.parse(f.read(), filename=path)
+    except (OSError, SyntaxError, UnicodeDecodeError, ValueError):
+        return None
+    for node in tree.body:
+        if isinstance(node, ast.If) and "__name__" in ast.unparse(node.test) and "__main__" in ast.unparse(node.test):
+            return None
+    return path
 
 
 def _execute(wing: vlm.Wing, run: CharacteristicRun, options: vlm.SolverOptions, separation: bool, speed: float,
@@ -490,6 +511,13 @@ def _compute(executor, workers, numba_threads, order, runs, case, finished) -> N
     """Run ``order``'s runs on ``executor`` (or a pool of our own, shut down at the end)."""
     own = executor is None
     n_workers = min(workers or os.cpu_count() or 1, len(order))
+    script = unguarded_main_script() if own and n_workers > 1 else None
+    if script is not None:
+        warnings.warn(f"building the tables in this process, one run at a time: {script} has no "
+                      f"'if __name__ == \"__main__\":' block, and the default process pool would re-run the "
+                      f"script in every worker; put the script's work under that block to build in parallel",
+                      RuntimeWarning, stacklevel=3)
+        own, executor = False, SerialExecutor()
     pool = default_executor(n_workers, numba_threads or 1) if own else executor
     # A bounded window lets an abort cancel the runs not yet started, and makes a synchronous
     # executor run (and store) them one at a time; a foreign executor schedules them all.
