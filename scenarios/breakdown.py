@@ -34,6 +34,7 @@ from aero.build import build_tables, default_cache_dir
 from aero.characteristic import CharacteristicMotions
 from aero.model import TobakSchiffModel
 
+from . import figures
 from ._cli import scenario_main, write_summary
 
 COEFFS = ("CN", "Cm", "Cl")
@@ -95,12 +96,7 @@ def relative_errors(comparison, dynamic: bool = False) -> dict:
 
 
 def _figure(path, frequencies, amplitudes_deg, maps, threshold):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, len(maps), figsize=(4.2 * len(maps), 3.6))
+    fig, axes = figures.subplots(1, len(maps), figsize=(4.2 * len(maps), 3.6))
     for ax, (k, grid) in zip(np.atleast_1d(axes), maps.items()):
         im = ax.pcolormesh(np.arange(len(frequencies) + 1), np.arange(len(amplitudes_deg) + 1), grid,
                            cmap="viridis", vmin=0.0, vmax=max(1.0, float(np.nanmax(grid))))
@@ -119,7 +115,6 @@ def _figure(path, frequencies, amplitudes_deg, maps, threshold):
     fig.suptitle(f"Eq. (1) model against direct VLM (red: relative error {threshold})", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def run(args) -> dict:

@@ -35,6 +35,7 @@ import numpy as np
 
 import vlm
 
+from . import figures
 from ._cli import scenario_main, write_summary
 
 #: Polhamus TN D-3767 Fig. 12 (AR 1 sharp delta): (alpha deg, CL).
@@ -195,12 +196,7 @@ def _options(args, wing) -> vlm.SolverOptions:
 
 
 def _figure(path, args, results, summary):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    fig, ax = figures.subplots(figsize=(6.0, 4.2))
     for i, sigma_deg in enumerate(args.sigma_deg):
         pts = [(1.0 / p["rows"], p["CN"], p["CN_std"]) for p in results if p["sigma_deg"] == sigma_deg and "CN" in p]
         if not pts:
@@ -233,7 +229,6 @@ def _figure(path, args, results, summary):
     ax.set_title("AR 1 delta, leading-edge separation: convergence with the lattice", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def _report(summary, args):

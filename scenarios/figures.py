@@ -17,19 +17,21 @@ TERM_LABELS = {
 }
 
 
-def _plt():
-    import matplotlib
+def subplots(*args, **kwargs):
+    """``(figure, axes)`` like ``pyplot.subplots``, on a figure with its own Agg canvas: no
+    pyplot, no change to the global backend (a notebook's or an application's stays as it
+    is), nothing to close."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    fig = Figure(figsize=kwargs.pop("figsize", None))
+    FigureCanvasAgg(fig)
+    return fig, fig.subplots(*args, **kwargs)
 
 
 def fourier_figure(path, travel, values, reconstruction, title):
     """Fig. 5: one cycle of a pitch-oscillation response and its Fourier reconstruction."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    fig, ax = subplots(figsize=(6.4, 3.6))
     ax.plot(travel, values, "k-", label="VLM")
     ax.plot(travel, reconstruction, "k:", label="mean + in-phase + out-of-phase")
     ax.set_xlabel("U t / c")
@@ -38,13 +40,11 @@ def fourier_figure(path, travel, values, reconstruction, title):
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def terms_figure(path, tables, coefficient):
     """Figs. 6-8: the four Eq. (1) terms of one coefficient against sigma, one line per psi."""
-    plt = _plt()
-    fig, axes = plt.subplots(2, 2, figsize=(8.0, 6.0), sharex=True)
+    fig, axes = subplots(2, 2, figsize=(8.0, 6.0), sharex=True)
     sigma_deg = np.degrees(tables.sigma)
     for ax, term in zip(axes.ravel(), ("static", "sigma_dot", "psi_dot", "phi_dot")):
         values = tables.term(term)[coefficient]
@@ -59,13 +59,11 @@ def terms_figure(path, tables, coefficient):
     fig.suptitle(f"{coefficient}: terms of Eq. (1) from the characteristic motions", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def comparison_figure(path, comparison):
     """Figs. 9-14: model (dotted) against direct VLM (solid) histories of Cm, Cl, CN."""
-    plt = _plt()
-    fig, axes = plt.subplots(len(PAPER_COEFFICIENTS), 1, figsize=(6.4, 7.0), sharex=True)
+    fig, axes = subplots(len(PAPER_COEFFICIENTS), 1, figsize=(6.4, 7.0), sharex=True)
     c = comparison
     for ax, k in zip(axes, PAPER_COEFFICIENTS):
         ax.plot(c.travel, c.direct[k], "k-", lw=1.2, label="direct VLM")
@@ -80,4 +78,3 @@ def comparison_figure(path, comparison):
     fig.suptitle(f"{c.case.name}: {c.case.title}", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)

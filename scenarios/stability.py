@@ -57,6 +57,7 @@ from flightsim.cli import (
     trim_variables_record,
 )
 
+from . import figures
 from ._cli import scenario_main, write_summary
 from .wing_rock import add_table_arguments, analyse_roll
 
@@ -299,15 +300,12 @@ def _family(name: str) -> str:
 def _figures(out, rows, sigma_range):
     import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     families = sorted({_family(r["name"]) for r in rows})
-    colours = {f: plt.cm.tab10(i % 10) for i, f in enumerate(families)}
+    colours = {f: matplotlib.colormaps["tab10"](i % 10) for i, f in enumerate(families)}
     norm = matplotlib.colors.Normalize(*sigma_range)
-    cmap = plt.cm.viridis
+    cmap = matplotlib.colormaps["viridis"]
 
-    fig, axes = plt.subplots(1, 2, figsize=(12.0, 5.0), squeeze=False)
+    fig, axes = figures.subplots(1, 2, figsize=(12.0, 5.0), squeeze=False)
     for ax, config in zip(axes[0], CONFIGS):
         sub = [r for r in rows if r["config"] == config]
         for f in families:
@@ -341,9 +339,8 @@ def _figures(out, rows, sigma_range):
             ax.text(0.5, 0.5, "no successful trim", ha="center", transform=ax.transAxes)
     fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap), ax=axes[0].tolist(), label="sigma, deg")
     fig.savefig(out / "stability_eigenvalues.png", dpi=120)
-    plt.close(fig)
 
-    fig, axes = plt.subplots(2, 2, figsize=(11.0, 7.0), sharex=True, squeeze=False)
+    fig, axes = figures.subplots(2, 2, figsize=(11.0, 7.0), sharex=True, squeeze=False)
     for j, config in enumerate(CONFIGS):
         sub = [r for r in rows if r["config"] == config]
         for i, (key, label) in enumerate((("damping_ratio", "damping ratio zeta"),
@@ -364,17 +361,13 @@ def _figures(out, rows, sigma_range):
                 ax.set_xlabel("sigma, deg")
     fig.tight_layout()
     fig.savefig(out / "stability_modes.png", dpi=120)
-    plt.close(fig)
 
 
 def _onset_figure(path, level):
     """Growth rate of the wings-level rig oscillation against sigma, linear and nonlinear."""
     import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7.0, 4.2))
+    fig, ax = figures.subplots(figsize=(7.0, 4.2))
     sig = level["sigma_deg"]
     if sig:
         ax.plot(sig, level["linear_growth_rate_1_s"], "-", color="C0", label="linear: Re lambda")
@@ -394,7 +387,6 @@ def _onset_figure(path, level):
     ax.set_title("free-to-roll rig, wings level: > 0 is wing rock onset", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def run(args) -> dict:

@@ -40,6 +40,7 @@ import flightsim as fs
 from aero.build import SerialExecutor, default_executor
 from flightsim.cli import build_tables_from_args
 
+from . import figures
 from ._cli import scenario_main, write_summary
 from .wing_rock import (
     add_table_arguments,
@@ -167,16 +168,11 @@ def write_csv(path, rows) -> None:
 
 
 def _figure(path, rows, phi0_deg, sigma_deg):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     shape = (len(sigma_deg), len(phi0_deg))
     amp = np.array([r["amplitude_deg"] for r in rows], dtype=float).reshape(shape)
     ratio = np.array([np.nan if r["cycle_ratio"] is None else r["cycle_ratio"] for r in rows], dtype=float).reshape(shape)
     short = {"decay": "decay", "limit cycle": "LC", "growing": "grow", "departed": "dep.", "non-oscillatory": "n/o"}
-    fig, axes = plt.subplots(1, 2, figsize=(2.4 * len(phi0_deg) + 3.0, 0.8 * len(sigma_deg) + 1.8))
+    fig, axes = figures.subplots(1, 2, figsize=(2.4 * len(phi0_deg) + 3.0, 0.8 * len(sigma_deg) + 1.8))
     panels = ((amp, "amplitude of the last cycles, deg", "{:.2g}", {"vmin": 0.0, "vmax": max(1.0, float(np.nanmax(amp)))}),
               (np.log10(ratio), "log10 envelope ratio per cycle", "{:.2f}", {}))
     for ax, (grid, title, fmt, lim) in zip(axes, panels):
@@ -193,7 +189,6 @@ def _figure(path, rows, phi0_deg, sigma_deg):
         fig.colorbar(im, ax=ax)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def _parser():

@@ -42,6 +42,7 @@ import flightsim as fs
 import vlm
 from flightsim import cli as fs_cli
 
+from . import figures
 from ._cli import scenario_main, write_summary
 from .paper import PAPER_PSI_DEG, PAPER_SIGMA_DEG
 
@@ -202,13 +203,8 @@ def _check_args(args) -> None:
 
 
 def _figure(path, results, phi0_deg):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     n = len(results)
-    fig, axes = plt.subplots(n, 1, figsize=(7.0, 2.4 * n), sharex=True, squeeze=False)
+    fig, axes = figures.subplots(n, 1, figsize=(7.0, 2.4 * n), sharex=True, squeeze=False)
     for ax, r in zip(axes[:, 0], results):
         for way, style in (("table", "-"), ("coupled", "--")):
             if way in r:
@@ -224,7 +220,6 @@ def _figure(path, results, phi0_deg):
     axes[-1, 0].set_xlabel("chords travelled, U t / c")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def _history(run) -> dict:

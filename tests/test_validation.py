@@ -111,6 +111,22 @@ def test_paper_scenario_draws_the_sheets_of_a_separated_run(tmp_path):
         assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_scenario_figures_leave_the_matplotlib_backend_alone(tmp_path, monkeypatch):
+    """The scenarios draw on figures with their own Agg canvas: a notebook's or an
+    application's backend stays as it was (no matplotlib.use in importable code)."""
+    import matplotlib
+
+    from scenarios import figures
+
+    calls = []
+    monkeypatch.setattr(matplotlib, "use", lambda *a, **k: calls.append(a))
+    before = matplotlib.get_backend()
+    t = np.linspace(0.0, 1.0, 20)
+    figures.fourier_figure(tmp_path / "f.png", t, np.sin(t), np.sin(t), "a test")
+    assert calls == [] and matplotlib.get_backend() == before
+    assert (tmp_path / "f.png").read_bytes()[:4] == b"\x89PNG"
+
+
 def test_paper_scenario_bad_input_exit_code(tmp_path, capsys):
     rc = paper.main(["--attached", "--rows", "3", "--sigma-deg", "30", "20", "--no-cache", "--out", str(tmp_path),
                      "--no-progress"])
