@@ -364,6 +364,8 @@ def _validate(wing, sigma, psi, executor, motions, options, separation, speed, w
             raise ValueError(f"{name} must be a positive integer or None, got {v!r}")
     if on_run is not None and not callable(on_run):
         raise ValueError(f"on_run must be a callable taking an aero.build.RunEvent, got {on_run!r}")
+    if cache_dir is not None and not isinstance(cache_dir, (str, os.PathLike)):
+        raise ValueError(f"cache_dir must be a folder path, None or False, got {cache_dir!r}")
     if cache_dir is not None and Path(cache_dir).exists() and not Path(cache_dir).is_dir():
         raise ValueError(f"cache_dir must be a directory (created if missing), got the file {os.fspath(cache_dir)!r}")
     worst = float(np.max(np.abs(sigma))) + motions.pitch_amplitude
@@ -406,9 +408,10 @@ def build_tables(wing: vlm.Wing, sigma, psi, executor: cf.Executor | None = None
         Leading-edge separation (True) or attached flow.
     speed : float
         Flight speed U, m/s (coefficients do not depend on it; rates and times do).
-    cache_dir : path, optional
-        Run cache (created if needed); None: no cache.  An interrupted build rerun with the
-        same inputs recomputes only the runs it lacks.
+    cache_dir : path or False, optional
+        Run cache (created if needed).  None (default): ``$HIALPHA_CACHE`` if it is set (as
+        the command lines do), else no cache; False: no cache.  An interrupted build rerun
+        with the same inputs recomputes only the runs it lacks.
     progress : bool
         Show a tqdm progress bar of the runs.
     workers : int, optional
@@ -447,6 +450,10 @@ def build_tables(wing: vlm.Wing, sigma, psi, executor: cf.Executor | None = None
         test (recorded in ``diagnostics["steady/met"]``, ``["coning/met"]``), and when a cache
         entry is unusable and recomputed.
     """
+    if cache_dir is None:
+        cache_dir = os.environ.get(CACHE_ENV) or None
+    elif cache_dir is False:
+        cache_dir = None
     sigma, psi, motions, options, separation, speed = _validate(wing, sigma, psi, executor, motions, options,
                                                                 separation, speed, workers, numba_threads, cache_dir,
                                                                 on_run)
@@ -623,7 +630,7 @@ def main(argv=None) -> int:
     start = time.perf_counter()
     tables = build_tables(vlm.delta_wing(rows=a.rows), np.radians(a.sigma_deg), np.radians(a.psi_deg),
                           motions=motions, separation=not a.attached,
-                          cache_dir=None if a.no_cache else (a.cache_dir or default_cache_dir()), workers=a.workers,
+                          cache_dir=False if a.no_cache else (a.cache_dir or default_cache_dir()), workers=a.workers,
                           progress=not a.no_progress)
     wall = time.perf_counter() - start
     print(f"{tables.settings['runs']} runs in {wall:.2f} s")

@@ -154,7 +154,7 @@ def build_tables_from_args(args, progress=False) -> tuple:
     if args.rows < 1:
         raise ValueError(f"--rows must be >= 1, got {args.rows}")
     wing = vlm.delta_wing(args.aspect_ratio, rows=args.rows)
-    cache_dir = None if args.no_cache else (args.cache_dir or aero.default_cache_dir())
+    cache_dir = False if args.no_cache else (args.cache_dir or aero.default_cache_dir())
     tables = aero.build_tables(wing, np.radians(args.table_sigma_deg), np.radians(args.table_psi_deg),
                                separation=not args.attached, cache_dir=cache_dir, progress=progress,
                                workers=args.workers)

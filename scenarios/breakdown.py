@@ -123,7 +123,7 @@ def run(args) -> dict:
     options = vlm.SolverOptions()
     separation = not args.attached
     progress = not args.no_progress
-    cache_dir = None if args.no_cache else (args.cache_dir or default_cache_dir())
+    cache_dir = False if args.no_cache else (args.cache_dir or default_cache_dir())
     t0 = time.perf_counter()
     tables = build_tables(wing, np.radians(args.sigma_deg), np.radians(args.psi_deg), motions=CharacteristicMotions(),
                           options=options, separation=separation, cache_dir=cache_dir, progress=progress,

@@ -113,7 +113,7 @@ def run(args) -> dict:
     separation = not args.attached
     motions = CharacteristicMotions()
     progress = not args.no_progress
-    cache_dir = None if args.no_cache else (args.cache_dir or default_cache_dir())
+    cache_dir = False if args.no_cache else (args.cache_dir or default_cache_dir())
 
     t0 = time.perf_counter()
     tables = build_tables(wing, np.radians(args.sigma_deg), np.radians(args.psi_deg), motions=motions,

@@ -403,6 +403,29 @@ def test_any_grid_works_negative_sigma_and_psi_without_zero():
     np.testing.assert_allclose(tables.mirrored().psi, DEG([-8.0, -3.0, 3.0, 8.0]))
 
 
+def test_the_python_api_honours_the_cache_environment_variable(monkeypatch, tmp_path):
+    """build_tables(cache_dir=None) caches in $HIALPHA_CACHE when it is set (as the command
+    lines do) and not at all otherwise; cache_dir=False never caches."""
+    from aero.build import SerialExecutor
+
+    monkeypatch.setenv("HIALPHA_CACHE", str(tmp_path / "env"))
+    log = []
+    _small(SerialExecutor(), on_run=log.append)
+    stored = sorted((tmp_path / "env").glob("run-*.npz"))
+    assert stored and all(e.source == "computed" for e in log)
+    log.clear()
+    _small(SerialExecutor(), on_run=log.append)
+    assert {e.source for e in log} == {"cache"}
+    log.clear()
+    _small(SerialExecutor(), cache_dir=False, on_run=log.append)
+    assert {e.source for e in log} == {"computed"}
+    monkeypatch.delenv("HIALPHA_CACHE")
+    _small(SerialExecutor())
+    assert sorted((tmp_path / "env").glob("run-*.npz")) == stored
+    with pytest.raises(ValueError, match="cache_dir"):
+        _small(SerialExecutor(), cache_dir=3)
+
+
 def test_default_cache_dir_follows_the_environment(monkeypatch, tmp_path):
     """One run cache for every scenario and command line: $HIALPHA_CACHE, else ~/.cache/hialpha/runs."""
     monkeypatch.setenv("HIALPHA_CACHE", str(tmp_path))
