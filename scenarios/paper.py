@@ -67,6 +67,22 @@ def _parser():
     return p
 
 
+def unsettled_points(tables) -> list:
+    """The table points whose steady or coning runs did not pass the steady-state test (their
+    terms use the mean of the last chords, ``aero.characteristic.UNSETTLED_WINDOW``): one
+    entry per point and motion, with sigma, psi (deg) and the chords the run lasted."""
+    d = tables.diagnostics
+    points = []
+    for motion in ("steady", "coning"):
+        met, travel = d.get(f"{motion}/met"), d.get(f"{motion}/travel")
+        if met is None:
+            continue
+        for i, j in zip(*np.nonzero(~np.asarray(met, dtype=bool))):
+            points.append({"motion": motion, "sigma_deg": float(np.degrees(tables.sigma[i])),
+                           "psi_deg": float(np.degrees(tables.psi[j])), "travel_chords": float(travel[i, j])})
+    return points
+
+
 def _sheet_figures(out, wing, options, sigma_deg=25.0, travel=8.0):
     """The leading-edge sheets of a steady separated run at ``sigma_deg`` after ``travel``
     chords: crossflow cuts at x/c 0.5, 0.8, 1 and the spanwise loading beside attached flow."""
@@ -150,6 +166,7 @@ def run(args) -> dict:
         "grid_deg": {"sigma": list(args.sigma_deg), "psi": list(args.psi_deg)},
         "wall_time_s": {"tables": t_build, "validation": t_validate},
         "cases": [c.summary() for c in comparisons],
+        "unsettled": unsettled_points(tables),
         "figures": written,
         "tables_file": "tables.npz",
     }

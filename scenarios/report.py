@@ -102,8 +102,20 @@ def _settings(summary) -> str:
     rows = [f'<tr><th class="name">{_e(k)}</th><td class="name">{_value_html(summary[k])}</td></tr>'
             for k in keys if k in summary]
     rows += [f'<tr><th class="name">{_e(k)}</th><td class="name">{_value_html(v)}</td></tr>'
-             for k, v in summary.items() if k not in keys + ("cases", "figures", "code_version")]
+             for k, v in summary.items() if k not in keys + ("cases", "figures", "code_version", "unsettled")]
     return "<table>" + "\n".join(rows) + "</table>"
+
+
+def _unsettled(points) -> str:
+    if points is None:
+        return "<p>Not recorded in this summary.</p>"
+    if not points:
+        return "<p>None: every steady and coning run of the tables passed the steady-state test.</p>"
+    rows = "".join(f"<tr><td>{_e(p['motion'])}</td><td>{p['sigma_deg']:g}</td><td>{p['psi_deg']:g}</td>"
+                   f"<td>{p['travel_chords']:g}</td></tr>" for p in points)
+    return ("<p>These runs stopped at their longest travel without passing the steady-state test; their "
+            "terms use the mean of the last chords.</p><table><tr><th>motion</th><th>sigma, deg</th>"
+            f"<th>psi, deg</th><th>travel, chords</th></tr>{rows}</table>")
 
 
 def _figure(folder: Path, name: str) -> str:
@@ -141,9 +153,11 @@ def render(summary: dict, folder) -> str:
         ("<p>Errors are model minus direct VLM history, over the window after the start-up transient; "
         "coefficients as in docs/conventions.md section 5 (moments about the moment reference point). "
         "Exact values are in each cell's <code>data-value</code> and in summary.json.</p>"),
-        ('<p>Contents: <a href="#errors">errors</a>, <a href="#settings">settings</a>, '
+        ('<p>Contents: <a href="#errors">errors</a>, <a href="#unsettled">unsettled points</a>, '
+        '<a href="#settings">settings</a>, '
         '<a href="#figures">figures</a>.</p>'),
         '<h2 id="errors">Errors per case and coefficient</h2>', _error_tables(summary.get("cases", [])),
+        '<h2 id="unsettled">Table points that did not settle</h2>', _unsettled(summary.get("unsettled")),
         '<h2 id="settings">Settings</h2>', _settings(summary),
         '<h2 id="figures">Figures</h2>',
         *(_figure(folder, f) for f in figures),

@@ -52,7 +52,11 @@ def test_report_shows_settings_and_refuses_missing_figures(run_dir, tmp_path):
     for key in ("grid_deg", "solver_options", "characteristic_motions", "wall_time_s", "wing"):
         assert f">{key}</th>" in page
     assert "attached" in page
+    assert 'id="unsettled"' in page and "every steady and coning run of the tables passed" in page
     summary = json.loads((run_dir / "summary.json").read_text())
+    points = [{"motion": "steady", "sigma_deg": 25.0, "psi_deg": 0.0, "travel_chords": 30.0}]
+    page = report.render({**summary, "unsettled": points}, run_dir)
+    assert "<td>steady</td><td>25</td><td>0</td><td>30</td>" in page
     (tmp_path / "summary.json").write_text(json.dumps(summary))
     with pytest.raises(FileNotFoundError, match=re.escape(summary["figures"][0])):
         report.write_report(tmp_path)

@@ -93,6 +93,7 @@ def test_paper_scenario_end_to_end(tmp_path):
     assert rc == 0
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["solver_options"]["precision"] == "mixed"
+    assert summary["unsettled"] == []  # attached runs settle
     assert [c["case"] for c in summary["cases"]] == [f"fig{i:02d}" for i in range(9, 15)]
     for name in summary["figures"]:
         assert (tmp_path / name).stat().st_size > 1000
@@ -125,6 +126,18 @@ def test_scenario_figures_leave_the_matplotlib_backend_alone(tmp_path, monkeypat
     figures.fourier_figure(tmp_path / "f.png", t, np.sin(t), np.sin(t), "a test")
     assert calls == [] and matplotlib.get_backend() == before
     assert (tmp_path / "f.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_unsettled_table_points_are_listed():
+    """Every point whose steady or coning run missed the steady-state test, with its grid
+    position and travel (summary.json's "unsettled", the report's table)."""
+    tables = aero.build_tables(vlm.delta_wing(rows=3), np.radians([20.0, 30.0]), np.radians([0.0]),
+                               aero.SerialExecutor(), separation=False, progress=False)
+    assert paper.unsettled_points(tables) == []
+    tables.diagnostics["steady/met"][1, 0] = False
+    tables.diagnostics["steady/travel"][1, 0] = 30.0
+    assert paper.unsettled_points(tables) == [{"motion": "steady", "sigma_deg": pytest.approx(30.0), "psi_deg": 0.0,
+                                               "travel_chords": 30.0}]
 
 
 def test_paper_scenario_bad_input_exit_code(tmp_path, capsys):
