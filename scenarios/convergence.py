@@ -195,6 +195,23 @@ def _options(args, wing) -> vlm.SolverOptions:
     return vlm.SolverOptions(**cores, **core)
 
 
+#: Observed convergence orders an extrapolation is drawn for: outside this range the three
+#: lattices are not in the asymptotic range (an order near 0 sends the extrapolation far off
+#: the data), and the value stays in summary.json only.
+PLAUSIBLE_ORDERS = (0.5, 4.0)
+
+
+def plotted_extrapolations(ex: dict) -> dict:
+    """The extrapolations of one incidence that the figure draws: the first-order one (it
+    lies within one last difference of the finest lattice) and the observed-order one only
+    when that order is in ``PLAUSIBLE_ORDERS``."""
+    out = {k: ex[k] for k in ("first_order_CN",) if k in ex}
+    p = ex.get("observed_order")
+    if p is not None and PLAUSIBLE_ORDERS[0] <= p <= PLAUSIBLE_ORDERS[1]:
+        out.update(observed_order=p, observed_order_CN=ex["observed_order_CN"])
+    return out
+
+
 def _figure(path, args, results, summary):
     fig, ax = figures.subplots(figsize=(6.0, 4.2))
     for i, sigma_deg in enumerate(args.sigma_deg):
@@ -205,14 +222,13 @@ def _figure(path, args, results, summary):
         line = ax.errorbar(x, y, yerr=e, fmt="o-", capsize=3, label=f"VLM, sigma = {sigma_deg:g} deg").lines[0]
         ax.plot([0.0], [suction_analogy_cn(np.radians(sigma_deg))], "s", mfc="none", color=line.get_color(),
                 label="suction analogy" if i == 0 else None)
-        key = f"{sigma_deg:g}"
-        if key in summary["extrapolation"]:
-            ex = summary["extrapolation"][key]
+        ex = plotted_extrapolations(summary["extrapolation"].get(f"{sigma_deg:g}", {}))
+        if "first_order_CN" in ex:
             ax.plot([0.0], [ex["first_order_CN"]], "x", color=line.get_color(),
                     label="extrapolated, order 1" if i == 0 else None)
-            if "observed_order_CN" in ex:
-                ax.plot([0.0], [ex["observed_order_CN"]], "+", ms=9, color=line.get_color(),
-                        label=f"extrapolated, observed order {ex['observed_order']:.2f}")
+        if "observed_order_CN" in ex:
+            ax.plot([0.0], [ex["observed_order_CN"]], "+", ms=9, color=line.get_color(),
+                    label=f"extrapolated, observed order {ex['observed_order']:.2f}")
     shown = [(a, cl) for a, cl in EXPERIMENT if any(abs(a - s) < 0.5 for s in args.sigma_deg)]
     for j, (a, cl) in enumerate(shown):
         ax.plot([0.0], [cl / np.cos(np.radians(a))], "k*", ms=9, label="experiment (Polhamus)" if j == 0 else None)

@@ -76,3 +76,14 @@ def test_richardson_recovers_the_order_and_limit_of_a_power_law():
         if p_true == 0.5:
             assert ex["half_order_CN"] == pytest.approx(0.8)
     assert convergence.richardson(pts[:1]) == {}
+
+
+def test_the_figure_draws_only_extrapolations_the_data_support():
+    """A sequence that falls by nearly the same step on each refinement (5 / 10 / 20 rows:
+    1.00, 0.80, 0.61) has an observed order near 0 whose extrapolation lies far below the
+    data: it stays in the summary but is not drawn; a power-law sequence's is drawn."""
+    wild = convergence.richardson([{"rows": n, "CN": c} for n, c in ((5, 1.0), (10, 0.8), (20, 0.61))])
+    assert wild["observed_order"] < 0.5 and wild["observed_order_CN"] < -1.0
+    assert set(convergence.plotted_extrapolations(wild)) == {"first_order_CN"}
+    tame = convergence.richardson([{"rows": n, "CN": 0.8 + 1.3 / n} for n in (5, 10, 20)])
+    assert convergence.plotted_extrapolations(tame)["observed_order_CN"] == pytest.approx(0.8)
