@@ -155,7 +155,8 @@ def run(args) -> dict:
     crossing = {k: first_over(maps[k]) for k in COEFFS}
     crossing_dynamic = {k: first_over(dynamic_maps[k]) for k in COEFFS}
     _figure(args.out / "breakdown.png", args.frequencies, args.amplitudes_deg,
-            {"CN total": maps["CN"], "CN dynamic": dynamic_maps["CN"], "Cm dynamic": dynamic_maps["Cm"]},
+            {"CN total": maps["CN"], "CN dynamic": dynamic_maps["CN"], "Cm dynamic": dynamic_maps["Cm"],
+             "Cl dynamic": dynamic_maps["Cl"]},
             args.threshold)
     summary = {
         "sigma0_deg": args.sigma0_deg, "coning_rate": args.coning, "threshold": args.threshold,

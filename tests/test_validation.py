@@ -151,7 +151,19 @@ def test_paper_scenario_bad_input_exit_code(tmp_path, capsys):
     assert "shed_core" in capsys.readouterr().err
 
 
-def test_breakdown_scenario_end_to_end(tmp_path):
+def test_breakdown_scenario_end_to_end(tmp_path, monkeypatch):
+    """The map's figure has a panel for each coefficient its headline reports (CN, Cm, Cl)."""
+    from scenarios import figures
+
+    drawn = []
+    subplots = figures.subplots
+
+    def spy(*args, **kwargs):
+        fig, axes = subplots(*args, **kwargs)
+        drawn.append(fig)
+        return fig, axes
+
+    monkeypatch.setattr(figures, "subplots", spy)
     rc = breakdown.main(["--attached", "--rows", "3", "--sigma-deg", "15", "25", "35", "--psi-deg", "0", "10",
                          "--frequencies", "0.1", "0.4", "--amplitudes-deg", "2", "6", "--min-travel", "8",
                          "--cycles", "1", "--transient", "3", "--no-cache", "--out", str(tmp_path),
@@ -159,6 +171,9 @@ def test_breakdown_scenario_end_to_end(tmp_path):
     assert rc == 0
     summary = json.loads((tmp_path / "breakdown.json").read_text())
     assert len(summary["points"]) == 4 and (tmp_path / "breakdown.png").stat().st_size > 1000
+    titles = [ax.get_title() for ax in drawn[-1].axes if ax.get_title()]
+    for k in summary["first_frequency_over_threshold"]:
+        assert any(t.startswith(f"{k} ") for t in titles), (k, titles)
     rel = {(p["reduced_frequency"], p["amplitude_deg"]): p["relative_rms"]["Cm"] for p in summary["points"]}
     assert rel[(0.4, 2.0)] > rel[(0.1, 2.0)]  # the quasi-steady model degrades with frequency
 
