@@ -101,17 +101,18 @@ def test_table_output(capsys):
     "motion_args, derived",
     [
         (["--motion", "coning", "--rate", "0.1"], {"phi_dot_rad_s": 0.1 * 2 / 0.5}),
-        (["--motion", "pitch", "--amplitude-deg", "5", "--reduced-frequency", "0.3"], {"omega_rad_s": 0.6}),
+        (["--motion", "pitch", "--amplitude-deg", "5", "--kb", "0.15"], {"omega_rad_s": 0.6}),
         (["--motion", "roll", "--psi-deg", "10", "--amplitude-deg", "8"], {"omega_rad_s": 0.4}),
         (
-            ["--motion", "combined", "--sigma1-deg", "4", "--k1", "0.2", "--psi1-deg", "6",
-             "--reduced-frequency2", "0.1", "--rate", "0.05"],
+            ["--motion", "combined", "--sigma1-deg", "4", "--kb1", "0.1", "--psi1-deg", "6",
+             "--kb2", "0.05", "--rate", "0.05"],
             {"omega1_rad_s": 0.4, "omega2_rad_s": 0.2, "omega3_rad_s": 0.05 * 2 / 0.5},
         ),
     ],
 )
 def test_motions_and_rate_conversion(capsys, motion_args, derived):
-    """Dimensionless rates: phi_dot = rate 2U/b (b = 0.5 m for AR 1), omega = k 2U/c (c = 1 m)."""
+    """Dimensionless rates on the span, as in the paper: phi_dot = rate 2U/b and omega = k 2U/b
+    (b = 0.5 m for AR 1)."""
     data = run_json([*SMALL, "--attached", *motion_args], capsys)
     for key, value in derived.items():
         assert data["settings"][key] == pytest.approx(value)
@@ -187,8 +188,10 @@ def test_plotting_functions_return_path(tmp_path):
         (["--columns", "5"], "--columns"),
         (["--amplitude-deg", "5"], "--amplitude-deg"),
         (["--motion", "pitch", "--travel", "1", "--sigma-deg", "60", "--amplitude-deg", "40"], "--amplitude-deg"),
-        (["--motion", "pitch", "--travel", "1", "--reduced-frequency", "0"], "--reduced-frequency"),
-        (["--motion", "combined", "--travel", "1", "--sigma1-deg", "5"], "--reduced-frequency1"),
+        (["--motion", "pitch", "--travel", "1", "--kb", "0"], "--kb"),
+        (["--motion", "combined", "--travel", "1", "--sigma1-deg", "5"], "--kb1"),
+        (["--motion", "pitch", "--travel", "1", "--reduced-frequency", "0.2"], "give --kb = --reduced-frequency x b / c"),
+        (["--motion", "combined", "--travel", "1", "--k2", "0.2"], "--kb2 0.1"),
         (["--time-step", "0"], "--time-step"),
         (["--core", "-1"], "--core"),
         (["--shed-core", "1.5"], "--shed-core"),
@@ -207,7 +210,7 @@ def test_bad_input_exits_2(capsys, args, name):
 def test_help_exits_0(capsys):
     code, out, _ = run_main(["--help"], capsys)
     assert code == 0
-    for option in ("--planform", "--sigma-deg", "--rate", "--reduced-frequency", "--travel", "--wake", "--preset"):
+    for option in ("--planform", "--sigma-deg", "--rate", "--kb", "--travel", "--wake", "--preset"):
         assert option in out
 
 

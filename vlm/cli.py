@@ -6,8 +6,9 @@ Angles are given in degrees on the command line (options ending in ``-deg``) and
 with :func:`numpy.radians`; rates and frequencies are the paper's dimensionless numbers:
 
 * coning rate  phi_dot b / (2U)  (``--rate``),
-* reduced frequency  k = omega c / (2U)  (``--reduced-frequency``, ``--reduced-frequency1``,
-  ``--reduced-frequency2``),
+* reduced frequency  k = omega b / (2U)  (``--kb``, ``--kb1``, ``--kb2``), the paper's and the
+  rest of the toolkit's (the tables, the model, the scenarios); the former flags in
+  omega c / (2U) (``--reduced-frequency``, ``--k1``, ...) exit with the conversion,
 
 converted to rad/s with the wing's span b, root chord c and the flight speed U (1 m/s with a
 1 m root chord, so that time equals chords travelled; the coefficients do not depend on it).
@@ -43,7 +44,7 @@ MOTIONS = ("steady", "coning", "pitch", "roll", "combined")
 MOTION_DEFAULTS = {
     "rate": {"coning": 0.1, "combined": 0.0},
     "amplitude_deg": {"pitch": 5.0, "roll": 5.0},
-    "reduced_frequency": {"pitch": 0.2, "roll": 0.2},
+    "reduced_frequency": {"pitch": 0.1, "roll": 0.1},
     "sigma1_deg": {"combined": 0.0},
     "psi1_deg": {"combined": 0.0},
     "reduced_frequency1": {"combined": 0.0},
@@ -104,12 +105,12 @@ def build_parser() -> argparse.ArgumentParser:
             "start.  Prints the final six body-axis coefficients CX CY CN Cl Cm Cn."
         ),
         epilog=(
-            "Angles in degrees, rates dimensionless: coning rate phi_dot b/(2U), reduced "
-            "frequency k = omega c/(2U) (c root chord, b span).  Steady and coning runs stop "
+            "Angles in degrees, rates dimensionless on the span b, as in the paper: coning rate "
+            "phi_dot b/(2U), reduced frequency k = omega b/(2U).  Steady and coning runs stop "
             "at steady state unless --travel is given; oscillations need --travel.  "
             "Exit codes: 0 ok, 2 invalid input, 3 solver diverged.  "
             "Example: %(prog)s --motion pitch --sigma-deg 20 --amplitude-deg 5 "
-            "--reduced-frequency 0.2 --travel 10 --plot histories.png"
+            "--kb 0.1 --travel 10 --plot histories.png"
         ),
     )
     g = p.add_argument_group("wing")
@@ -133,18 +134,19 @@ def build_parser() -> argparse.ArgumentParser:
                    help="coning rate phi_dot b/(2U) for coning (default 0.1) and omega3 of combined (default 0)")
     g.add_argument("--amplitude-deg", type=_non_negative, default=None, metavar="DEG",
                    help="oscillation amplitude of sigma (pitch) or psi (roll) (default 5)")
-    g.add_argument("--reduced-frequency", type=_positive, default=None, metavar="K",
-                   help="reduced frequency k = omega c/(2U) of pitch or roll (default 0.2)")
+    g.add_argument("--kb", dest="reduced_frequency", type=_positive, default=None, metavar="K",
+                   help="reduced frequency k = omega b/(2U) of pitch or roll, b the span (default 0.1)")
     g.add_argument("--sigma1-deg", type=_non_negative, default=None, metavar="DEG",
                    help="combined: pitch amplitude sigma1 (default 0)")
     g.add_argument("--psi1-deg", type=_non_negative, default=None, metavar="DEG",
                    help="combined: roll amplitude psi1 (default 0)")
-    g.add_argument("--reduced-frequency1", "--k1", dest="reduced_frequency1", type=_non_negative,
-                   default=None, metavar="K1",
-                   help="combined: reduced frequency of the pitch oscillation, omega1 c/(2U) (default 0)")
-    g.add_argument("--reduced-frequency2", "--k2", dest="reduced_frequency2", type=_non_negative,
-                   default=None, metavar="K2",
-                   help="combined: reduced frequency of the roll oscillation, omega2 c/(2U) (default 0)")
+    g.add_argument("--kb1", dest="reduced_frequency1", type=_non_negative, default=None, metavar="K1",
+                   help="combined: reduced frequency of the pitch oscillation, omega1 b/(2U) (default 0)")
+    g.add_argument("--kb2", dest="reduced_frequency2", type=_non_negative, default=None, metavar="K2",
+                   help="combined: reduced frequency of the roll oscillation, omega2 b/(2U) (default 0)")
+    for old, new in (("--reduced-frequency", "--kb"), ("--reduced-frequency1", "--kb1"), ("--k1", "--kb1"),
+                     ("--reduced-frequency2", "--kb2"), ("--k2", "--kb2")):
+        g.add_argument(old, action=_Renamed, new=new, help=argparse.SUPPRESS)
 
     g = p.add_argument_group("run")
     g.add_argument("--travel", type=_positive, default=None, metavar="CHORDS",
@@ -217,9 +219,9 @@ def _check(parser, args):
         if args.psi1_deg >= 180.0:
             err(f"--psi1-deg must be < 180 degrees, got {args.psi1_deg:g}")
         if args.sigma1_deg > 0 and args.reduced_frequency1 == 0:
-            err("--reduced-frequency1 must be > 0 when --sigma1-deg is non-zero")
+            err("--kb1 must be > 0 when --sigma1-deg is non-zero")
         if args.psi1_deg > 0 and args.reduced_frequency2 == 0:
-            err("--reduced-frequency2 must be > 0 when --psi1-deg is non-zero")
+            err("--kb2 must be > 0 when --psi1-deg is non-zero")
     if args.travel is None and args.motion not in ("steady", "coning"):
         err(f"--travel (chords) is required for --motion {args.motion}: only steady and coning runs stop by themselves")
     if args.time_step is not None and args.time_step >= 10.0:
@@ -264,11 +266,28 @@ def _options(args):
     return dataclasses.replace(base, **overrides)
 
 
+class _Renamed(argparse.Action):
+    """A former flag in omega c / (2U): exit 2 with the conversion to the flag in omega b / (2U)."""
+
+    def __init__(self, option_strings, dest, new, **kwargs):
+        self.new = new
+        super().__init__(option_strings, dest, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        try:
+            hint = f" (on the AR 1 delta, b = c / 2: {self.new} {0.5 * float(values):g})"
+        except ValueError:
+            hint = ""
+        parser.error(f"{option_string} was the reduced frequency omega c/(2U); the command line now takes the "
+                     f"paper's k = omega b/(2U), b the span, as the tables and scenarios do: give {self.new} "
+                     f"= {option_string} x b / c{hint}")
+
+
 def _motion(args, wing):
     """The motion in radians and rad/s, and the derived rates recorded in the settings."""
     sigma, psi = np.radians(args.sigma_deg), np.radians(args.psi_deg)
     rate_to_si = 2.0 * SPEED / wing.span  # phi_dot = rate * 2U / b
-    k_to_si = 2.0 * SPEED / wing.root_chord  # omega = k * 2U / c
+    k_to_si = 2.0 * SPEED / wing.span  # omega = k * 2U / b
     m = args.motion
     if m == "steady":
         return Steady(sigma, psi), {}
