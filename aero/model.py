@@ -221,8 +221,13 @@ def _build_function(tables: Tables, interpolation: str):
     else:
         terms = ca.reshape(ca.DM(values.reshape(-1)), len(COEFFICIENTS), len(TERMS))
     c = terms[:, 0] + x[2] * terms[:, 1] + x[3] * terms[:, 2] + x[4] * terms[:, 3]
-    return ca.Function("tobak_schiff", x, [c[i] for i in range(len(COEFFICIENTS))],
-                       list(INPUTS), list(COEFFICIENTS))
+    # NaN in, NaN out: fmax(NaN, lo) is lo, so the clamp alone would turn a NaN angle into the
+    # grid's edge.  (x != x folds to 0 symbolically; "neither <= 0 nor > 0" does not.)
+    nan_in = ca.logic_not(ca.logic_or(x[0] <= 0, x[0] > 0))
+    for v in x[1:]:
+        nan_in = ca.logic_or(nan_in, ca.logic_not(ca.logic_or(v <= 0, v > 0)))
+    out = [ca.if_else(nan_in, math.nan, c[i]) for i in range(len(COEFFICIENTS))]
+    return ca.Function("tobak_schiff", x, out, list(INPUTS), list(COEFFICIENTS))
 
 
 class _Buffer:

@@ -201,6 +201,27 @@ def test_interpolation_degree_per_axis(grid, interpolation, degrees):
     assert model(grid, interpolation=interpolation).degrees == degrees
 
 
+def test_casadi_function_gives_nan_for_nan_and_the_documented_clamp_for_inf():
+    """NaN in any of the five inputs gives NaN in every output (fmax(NaN, lo) = lo would
+    otherwise turn a NaN angle into the grid's edge); an infinite sigma or psi is clamped to
+    the grid as any out-of-range angle (docs/model.md, section 3); finite inputs are untouched."""
+    m = model("paper 3x3")
+    f = m.casadi_function()
+    t = m.tables
+    point = [0.5 * (t.sigma[0] + t.sigma[-1]), 0.5 * (t.psi[0] + t.psi[-1]), 0.01, -0.02, 0.03]
+    for i in range(5):
+        bad = list(point)
+        bad[i] = float("nan")
+        assert all(np.isnan(float(v)) for v in f(*bad)), i
+    edge = list(point)
+    edge[1] = float(t.psi[-1])
+    beyond = list(point)
+    beyond[1] = float("inf")
+    assert [float(v) for v in f(*beyond)] == [float(v) for v in f(*edge)]
+    direct = m.evaluate(*point)
+    assert [float(v) for v in f(*point)] == pytest.approx([direct[k] for k in direct], rel=1e-12)
+
+
 @pytest.mark.parametrize("grid", ["paper 3x3", "4x4"])
 def test_spline_has_continuous_first_derivatives_across_the_nodes(grid):
     """The casadi Jacobian left and right of each interior node: its jump shrinks with the
