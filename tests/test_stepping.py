@@ -122,3 +122,21 @@ def test_bad_step_input_is_refused():
         solver.step([1.0, 0.0, 0.2], np.zeros(3), dt=-1.0)
     with pytest.raises(ValueError, match="speed"):
         solver.step([0.0, 0.0, 0.0], np.zeros(3))
+
+
+@pytest.mark.parametrize(("kwargs", "match"), [
+    ({"max_travel": -5.0}, "max_travel"),
+    ({"max_travel": float("nan")}, "max_travel"),
+    ({"travel": float("inf")}, "travel"),
+    ({"steady_tolerance": float("nan")}, "steady_tolerance"),
+    ({"snapshots": [float("nan")]}, "snapshots"),
+    ({"snapshots": ["late"]}, "snapshots"),
+    ({"separation": "no"}, "separation must be True or False, got 'no'"),
+    ({"progress": 1}, "progress"),
+])
+def test_simulate_refuses_bad_arguments(kwargs, match):
+    """Every argument of simulate is checked before the run: a negative or NaN length, a NaN
+    tolerance or snapshot, and a truthy string for a boolean (which would have run with
+    separation) are refused, naming the argument and the value."""
+    with pytest.raises(ValueError, match=match):
+        vlm.simulate(vlm.delta_wing(rows=3), vlm.Steady(0.3), **kwargs)

@@ -146,8 +146,24 @@ def simulate(
         raise ValueError(f"speed must be a positive number of m/s, got {speed!r}")
     if travel is None and not motion.steady_in_body_axes:
         raise ValueError(f"travel (chords) is required for {type(motion).__name__}: only steady motions stop by themselves")
-    if travel is not None and not (np.isfinite(travel) and travel > 0):
-        raise ValueError(f"travel must be a positive number of chords, got {travel!r}")
+    def positive_number(name, value):
+        ok = isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, (bool, np.bool_))
+        if not (ok and np.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+
+    if travel is not None:
+        positive_number("travel (chords)", travel)
+    positive_number("max_travel (chords)", max_travel)
+    positive_number("steady_tolerance", steady_tolerance)
+    for name, flag in (("separation", separation), ("progress", progress)):
+        if not isinstance(flag, (bool, np.bool_)):
+            raise ValueError(f"{name} must be True or False, got {flag!r}")
+    try:
+        wanted = sorted(float(s) for s in snapshots)
+    except (TypeError, ValueError):
+        raise ValueError(f"snapshots must be chords of travel (numbers), got {snapshots!r}") from None
+    if not all(np.isfinite(w) and w >= 0 for w in wanted):
+        raise ValueError(f"snapshots must be finite chords of travel >= 0, got {list(snapshots)!r}")
     options = options or SolverOptions()
     solver = UnsteadyVLM(wing, separation=separation, options=options, reference_speed=speed)
     c = wing.root_chord
@@ -155,7 +171,6 @@ def simulate(
     dt = per_step * c / speed
     n_steps = int(np.ceil((travel if travel is not None else max_travel) / per_step - 1e-9))
     window = max(2, int(np.ceil(1.0 / per_step)))
-    wanted = sorted(float(s) for s in snapshots)
 
     states = {k: [] for k in ("sigma", "psi", "phi", "sigma_dot", "psi_dot", "phi_dot")}
     history = {k: [] for k in COEFFICIENTS}
