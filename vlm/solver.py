@@ -382,9 +382,16 @@ class UnsteadyVLM:
         per free node row (1..max_rows + 1), the flat indices of one half of the nodes, of
         their images, and whether a node lies on the plane of symmetry."""
         e = self._edge_nodes
-        image = np.array([int(np.argmin(np.sum((e - e[j] * [1.0, -1.0, 1.0]) ** 2, axis=1))) for j in range(len(e))])
-        self._mirror_ok = bool(self.options.mirror and np.array_equal(e[image], e * [1.0, -1.0, 1.0])
-                               and np.array_equal(image[image], np.arange(len(e))))
+        flip = np.array([1.0, -1.0, 1.0])
+        image = np.array([int(np.argmin(np.sum((e - e[j] * flip) ** 2, axis=1))) for j in range(len(e))])
+
+        def symmetric(points):  # the point set is its own mirror image, exactly
+            return np.array_equal(np.unique(points, axis=0), np.unique(points * flip, axis=0))
+
+        mid = 0.5 * (self._bseg_a + self._bseg_b)
+        self._mirror_ok = bool(self.options.mirror and np.array_equal(e[image], e * flip)
+                               and np.array_equal(image[image], np.arange(len(e)))
+                               and symmetric(mid) and symmetric(self.lattice.collocation))
         self._mirrored = False
         if not self._mirror_ok:
             return
