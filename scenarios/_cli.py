@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import sys
+import tempfile
+from pathlib import Path
 
 import vlm
 
@@ -30,10 +32,29 @@ def write_summary(path, summary: dict, **json_options) -> dict:
     return summary
 
 
+def output_folder_problem(path) -> str | None:
+    """Why ``path`` cannot take a scenario's output (created if missing), or None."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        return f"--out {path} is a file, not a folder"
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as exc:
+        return f"--out {path} cannot be written: {exc.strerror or exc}"
+    return None
+
+
 def scenario_main(parser, run, report, argv=None) -> int:
-    """A scenario's command line: parse ``argv`` with ``parser()``, ``run(args)``, then
-    ``report(summary, args)``; the exit status is 0, or that of :func:`run_or_exit_code`."""
+    """A scenario's command line: parse ``argv`` with ``parser()``, check that ``--out`` can be
+    written (before any work), ``run(args)``, then ``report(summary, args)``; the exit status
+    is 0, or that of :func:`run_or_exit_code`."""
     args = parser().parse_args(argv)
+    problem = output_folder_problem(args.out) if getattr(args, "out", None) is not None else None
+    if problem:
+        print(f"error: {problem}", file=sys.stderr)
+        return BAD_INPUT
     summary, code = run_or_exit_code(run, args)
     if code:
         return code

@@ -149,6 +149,12 @@ def test_paper_scenario_bad_input_exit_code(tmp_path, capsys):
                      "--no-progress"])
     assert rc == 2
     assert "shed_core" in capsys.readouterr().err
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    for out in (blocker, blocker / "below"):  # a file, and a folder that cannot be made
+        rc = paper.main(["--attached", "--rows", "3", "--out", str(out), "--no-progress"])
+        assert rc == 2
+        assert f"--out {out}" in capsys.readouterr().err
 
 
 def test_breakdown_scenario_end_to_end(tmp_path, monkeypatch):
