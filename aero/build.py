@@ -626,12 +626,26 @@ def main(argv=None) -> int:
              "pitch_amplitude": None if a.pitch_amplitude_deg is None else math.radians(a.pitch_amplitude_deg),
              "roll_amplitude": None if a.roll_amplitude_deg is None else math.radians(a.roll_amplitude_deg),
              "transient": a.transient}
-    motions = CharacteristicMotions(**{k: v for k, v in given.items() if v is not None})
+    if a.out:  # before the build: a bad path must not cost the whole build
+        out = Path(a.out)
+        parent = out.parent if str(out.parent) else Path(".")
+        if out.is_dir() or not parent.is_dir() or not os.access(parent, os.W_OK):
+            why = "is a folder" if out.is_dir() else f"folder {str(parent)!r} does not exist or cannot be written"
+            print(f"error: --out {a.out}: {why}; give a writable .npz file path", file=sys.stderr)
+            return 2
     start = time.perf_counter()
-    tables = build_tables(vlm.delta_wing(rows=a.rows), np.radians(a.sigma_deg), np.radians(a.psi_deg),
-                          motions=motions, separation=not a.attached,
-                          cache_dir=False if a.no_cache else (a.cache_dir or default_cache_dir()), workers=a.workers,
-                          progress=not a.no_progress)
+    try:
+        motions = CharacteristicMotions(**{k: v for k, v in given.items() if v is not None})
+        tables = build_tables(vlm.delta_wing(rows=a.rows), np.radians(a.sigma_deg), np.radians(a.psi_deg),
+                              motions=motions, separation=not a.attached,
+                              cache_dir=False if a.no_cache else (a.cache_dir or default_cache_dir()),
+                              workers=a.workers, progress=not a.no_progress)
+    except vlm.VLMDivergenceError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 3
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     wall = time.perf_counter() - start
     print(f"{tables.settings['runs']} runs in {wall:.2f} s")
     print(summarize_diagnostics(tables.diagnostics))

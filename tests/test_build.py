@@ -432,3 +432,16 @@ def test_default_cache_dir_follows_the_environment(monkeypatch, tmp_path):
     assert aero.default_cache_dir() == tmp_path
     monkeypatch.delenv("HIALPHA_CACHE")
     assert aero.default_cache_dir() == Path.home() / ".cache" / "hialpha" / "runs"
+
+
+def test_build_command_line_checks_its_output_before_building(tmp_path, capsys):
+    """python -m aero.build: an --out that cannot be written (a folder, or a file in a missing
+    folder) and bad input exit 2 with a message, before any run (this test has no cache and
+    would take a minute to build the default grid)."""
+    from aero import build
+
+    for out, why in ((tmp_path, "is a folder"), (tmp_path / "missing" / "t.npz", "does not exist")):
+        assert build.main(["--out", str(out), "--no-progress", "--no-cache"]) == 2
+        assert why in capsys.readouterr().err
+    assert build.main(["--rows", "0", "--no-progress", "--no-cache"]) == 2
+    assert "rows" in capsys.readouterr().err
