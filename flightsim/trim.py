@@ -52,6 +52,7 @@ import casadi as ca
 import numpy as np
 
 from .aero_blocks import TableAero
+from .aircraft import centre_of_pressure
 from .rigid_body import euler_quaternion_entries
 from .rigs import FreeFlight, OneAxisRig
 from .system import OUTPUTS, FlightSystem
@@ -359,11 +360,11 @@ def _pitch_balance_note(system, sigma, pitch_input, bounds):
     of mass, Cm_cg = CN (x_cg - x_cp), lies outside its bounds.  None otherwise."""
     ac, model = system.aircraft, system.aero.model
     cm_input = ac.controls.get(pitch_input, {}).get("Cm", 0.0)
-    c = model.evaluate(sigma, 0.0, 0.0, 0.0, 0.0)
-    if cm_input == 0.0 or not abs(c["CN"]) > 1e-9:
+    cn = model.evaluate(sigma, 0.0, 0.0, 0.0, 0.0)["CN"]
+    if cm_input == 0.0 or not abs(cn) > 1e-9:
         return None
-    x_cp = model.moment_reference - c["Cm"] / c["CN"]
-    need = -c["CN"] * (ac.cg - x_cp) / cm_input
+    x_cp = centre_of_pressure(model, sigma)
+    need = -cn * (ac.cg - x_cp) / cm_input
     if bounds[0] <= need <= bounds[1]:
         return None
     where, move = ("aft of", "forward") if ac.cg > x_cp else ("ahead of", "aft")

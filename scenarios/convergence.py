@@ -97,7 +97,7 @@ def _parser():
                         "[0, 1] (vlm.SolverOptions.bound_core; default 1/sqrt(3), the sheet-equivalent core; 0: the "
                         "singular law; 1: the free core)")
     p.add_argument("--precision", choices=("double", "mixed"), default="double",
-                   help="arithmetic of the sheet convection (vlm.SolverOptions.precision; mixed: float32 sums, "
+                   help="arithmetic of the free vorticity's velocity sums (vlm.SolverOptions.precision; mixed: float32, "
                         "about 2.5 times faster on refined lattices, loads to about 1e-5; default double)")
     p.add_argument("--small-incidence-deg", type=float, default=0.5,
                    help="incidence of the runs that measure the excess first order in the incidence (0: skip)")

@@ -172,7 +172,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--wake-length", type=_positive, default=None, metavar="CHORDS",
                    help="chords of travel a shed row is kept (default 4)")
     g.add_argument("--precision", choices=("double", "mixed"), default=None,
-                   help="arithmetic of the sheet convection: double (default) or mixed (float32 sums, about "
+                   help="arithmetic of the free vorticity's velocity sums: double (default) or mixed (float32, about "
                         "2.5 times faster on refined lattices, loads to about 1e-5)")
 
     g = p.add_argument_group("output")

@@ -9,7 +9,8 @@ import numpy as np
 from .geometry import LEADING, Wing
 from .kinematics import body_rates, body_velocity
 from .motion import Motion
-from .solver import COEFFICIENTS, SolverOptions, UnsteadyVLM, circulation_centroids, streamwise_crossings
+from .solver import (COEFFICIENTS, SolverOptions, UnsteadyVLM, circulation_centroids, separation_node_incidence,
+                     streamwise_crossings)
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,10 +36,7 @@ class WakeSnapshot:
         plane along +x_B (m^2/s) and its weighted centroid (m), as
         :meth:`UnsteadyVLM.free_vorticity_centroid`.
         """
-        n_q = self.nodes.shape[1]
-        incidence = np.zeros((self.sep_a.size, n_q))
-        np.add.at(incidence, (np.arange(self.sep_a.size), self.sep_a), 1.0)
-        np.add.at(incidence, (np.arange(self.sep_a.size), self.sep_b), -1.0)
+        incidence = separation_node_incidence(self.sep_a, self.sep_b, self.nodes.shape[1])
         p, hit, gx = streamwise_crossings(self.nodes, self.gamma @ incidence, float(plane_x))
         cores = circulation_centroids(p, gx)
         leading = self.sep_kind == LEADING

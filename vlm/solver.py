@@ -57,6 +57,15 @@ def _cross(a, b):
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
+def separation_node_incidence(sep_a, sep_b, n_nodes):
+    """(n_sep, n_nodes) matrix taking the separation segments' ring circulations to the
+    circulations of the streamwise segments leaving their nodes (+1 at a, -1 at b)."""
+    m = np.zeros((sep_a.size, n_nodes))
+    np.add.at(m, (np.arange(sep_a.size), sep_a), 1.0)
+    np.add.at(m, (np.arange(sep_a.size), sep_b), -1.0)
+    return m
+
+
 def streamwise_crossings(nodes, stream_gamma, plane_x):
     """Where the free sheets' streamwise segments cross the crossflow plane x = ``plane_x``.
 
@@ -334,9 +343,7 @@ class UnsteadyVLM:
         # Segment-to-ring incidence of the shedding segments' newest rings, for the implicit columns.
         n_sep = lat.sep_parent.size
         n_q = lat.sep_nodes.size
-        self._sep_node_incidence = np.zeros((n_sep, n_q))
-        np.add.at(self._sep_node_incidence, (np.arange(n_sep), lat.sep_a), 1.0)
-        np.add.at(self._sep_node_incidence, (np.arange(n_sep), lat.sep_b), -1.0)
+        self._sep_node_incidence = separation_node_incidence(lat.sep_a, lat.sep_b, n_q)
         self._edge_nodes = lat.nodes[lat.sep_nodes]
         self._init_mirror()
         # Separation-line nodes launched along the flow (leading edges) or by Ansari's rule.
@@ -447,9 +454,8 @@ class UnsteadyVLM:
         if not math.isfinite(x):
             raise ValueError(f"x_from_apex must be a finite distance behind the apex (m), got {x_from_apex!r}")
         n = self.n_rows
-        out = {"starboard": (math.nan, math.nan, 0.0), "port": (math.nan, math.nan, 0.0)}
         if n == 0:
-            return out
+            return circulation_centroids(np.zeros((0, 3)), np.zeros(0))
         g = self._buf.gamma_wake[:n] @ self._sep_node_incidence  # (n, n_q): streamwise segment circulations
         plane = self.options.moment_reference * self.wing.root_chord - x
         p, _, gx = streamwise_crossings(self._buf.wake[: n + 1], g, plane)
