@@ -74,8 +74,9 @@ def test_mixed_precision_moves_the_loads_by_round_off(rows, sigma_deg):
 
 
 def test_mirror_halves_the_sums_of_symmetric_flight_and_nothing_else():
-    """``SolverOptions.mirror`` (default): in symmetric flight the port half of the free nodes
-    takes the mirror image of the starboard half's induced velocity.  Against every node
+    """``SolverOptions.mirror`` (default): in symmetric flight the port half of the free nodes,
+    collocation points and load points takes the mirror image of the starboard half's
+    wake-induced velocity.  Against every node
     summed (mirror=False): the separated 20 deg history agrees to 1e-11 of its peak
     (round-off), and the lateral coefficients vanish to 1e-14.  A motion with sideslip never
     engages it (bitwise the same), and one asymmetric step disengages it for good: symmetric

@@ -60,6 +60,30 @@ def _cross(a, b):
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
+_FLIP = np.array([1.0, -1.0, 1.0])  # mirror image of a vector in the plane y = 0
+
+
+def _mirror_map(points):
+    """For a point set that is its own mirror image (y -> -y) exactly: the indices of one half
+    (y >= 0), of their images, and whether each lies on the plane."""
+    index = {tuple(pt): i for i, pt in enumerate(points)}
+    image = np.array([index[tuple(pt * _FLIP)] for pt in points])
+    half = np.nonzero(np.arange(len(points)) <= image)[0]
+    return half, image[half], image[half] == half
+
+
+def _add_mirrored(add, targets, mirror, out):
+    """Add to ``out`` what ``add(targets, out)`` would in a flow symmetric about y = 0, summing
+    at one half of the targets (``mirror`` from :func:`_mirror_map`) and giving each image the
+    mirror image of its counterpart's velocity."""
+    half, image, on_plane = mirror
+    induced = np.zeros((half.size, 3))
+    add(np.ascontiguousarray(targets[half]), induced)
+    induced[on_plane, 1] = 0.0
+    out[half] += induced
+    out[image[~on_plane]] += induced[~on_plane] * _FLIP
+
+
 def separation_node_incidence(sep_a, sep_b, n_nodes):
     """(n_sep, n_nodes) matrix taking the separation segments' ring circulations to the
     circulations of the streamwise segments leaving their nodes (+1 at a, -1 at b)."""
@@ -164,7 +188,8 @@ class SolverOptions:
     mirror : bool
         In symmetric flight (no sideslip, roll or yaw rate, every step so far) on a lattice
         that is its own mirror image, sum the induced velocity of one half of the free nodes
-        and give the other half its mirror image (half the convection's cost; the results
+        and of the wing's collocation and load points, and give the other half its mirror
+        image (half the cost of the wake's velocity sums; the results
         agree with the full sums to round-off and are exactly symmetric).  False: always sum
         every node, so that round-off can seed an asymmetric flow, as in a physical
         symmetry-breaking study.
@@ -394,14 +419,13 @@ class UnsteadyVLM:
         per free node row (1..max_rows + 1), the flat indices of one half of the nodes, of
         their images, and whether a node lies on the plane of symmetry."""
         e = self._edge_nodes
-        flip = np.array([1.0, -1.0, 1.0])
-        image = np.array([int(np.argmin(np.sum((e - e[j] * flip) ** 2, axis=1))) for j in range(len(e))])
+        image = np.array([int(np.argmin(np.sum((e - e[j] * _FLIP) ** 2, axis=1))) for j in range(len(e))])
 
         def symmetric(points):  # the point set is its own mirror image, exactly
-            return np.array_equal(np.unique(points, axis=0), np.unique(points * flip, axis=0))
+            return np.array_equal(np.unique(points, axis=0), np.unique(points * _FLIP, axis=0))
 
         mid = 0.5 * (self._bseg_a + self._bseg_b)
-        self._mirror_ok = bool(self.options.mirror and np.array_equal(e[image], e * flip)
+        self._mirror_ok = bool(self.options.mirror and np.array_equal(e[image], e * _FLIP)
                                and np.array_equal(image[image], np.arange(len(e)))
                                and symmetric(mid) and symmetric(self.lattice.collocation))
         self._mirrored = False
@@ -412,6 +436,13 @@ class UnsteadyVLM:
         self._mirror_half = half[:, None] + offsets  # (half nodes, node rows): flat indices
         self._mirror_image = image[half][:, None] + offsets
         self._mirror_on_plane = np.broadcast_to((image[half] == half)[:, None], self._mirror_half.shape)
+        # The wake's velocity at the collocation and load points (step 3, _loads).
+        self._mirror_col = _mirror_map(self.lattice.collocation)
+        self._mirror_mid = _mirror_map(self._bseg_mid)
+        n_col = self.lattice.n_rings
+        (ch, ci, cp), (mh, mi, mp) = self._mirror_col, self._mirror_mid
+        self._mirror_col_and_mid = (np.concatenate([ch, mh + n_col]), np.concatenate([ci, mi + n_col]),
+                                    np.concatenate([cp, mp]))
 
     # ------------------------------------------------------------------ state
     def reset(self):
@@ -549,14 +580,20 @@ class UnsteadyVLM:
             return out[: pts.shape[0]]
         # Symmetric flight, symmetric wake: the induced velocity of each node's mirror image
         # is the mirror image of its own (u_y reversed), so only one half is summed.
-        half, image = self._mirror_half[:, :free_rows].ravel(), self._mirror_image[:, :free_rows].ravel()
-        on_plane = self._mirror_on_plane[:, :free_rows].ravel()
-        induced = np.zeros((half.size, 3))
-        self._add_induced(np.ascontiguousarray(pts[half]), wake, n_rows, induced, self.bound_core_radius)
-        induced[on_plane, 1] = 0.0
-        out[half] += induced
-        out[image[~on_plane]] += induced[~on_plane] * [1.0, -1.0, 1.0]
+        mirror = (self._mirror_half[:, :free_rows].ravel(), self._mirror_image[:, :free_rows].ravel(),
+                  self._mirror_on_plane[:, :free_rows].ravel())
+        _add_mirrored(lambda t, o: self._add_induced(t, wake, n_rows, o, self.bound_core_radius), pts, mirror, out)
         return out[: pts.shape[0]]
+
+    def _add_packed(self, targets, count, out, mirror):
+        """Add the velocity of the first ``count`` packed segments at ``targets`` to ``out``;
+        in symmetric flight summed at one half of them (``mirror``, :func:`_mirror_map`)."""
+        def add(t, o):
+            kernels.add_packed_velocity(t, self._buf.packed, count, o, self._single)
+        if self._mirrored:
+            _add_mirrored(add, targets, mirror, out)
+        else:
+            add(targets, out)
 
     def _add_induced(self, targets, wake, n_rows, out, bound_core):
         """Add the velocity induced at ``targets`` by the wake (rows 0..n_rows-1) and the bound
@@ -685,7 +722,8 @@ class UnsteadyVLM:
         targets = self._col_and_mid if self._lagged else lat.collocation
         u_w = np.zeros_like(targets)
         if k:
-            kernels.add_packed_velocity(targets, b.packed, k, u_w, self._single)
+            self._add_packed(targets, k, u_w, (self._mirror_col_and_mid if self._lagged else self._mirror_col)
+                             if self._mirror_ok else None)
             rhs -= np.sum(u_w[:n_col] * lat.normals, axis=1)
         if self._lagged:
             rhs += self._edge_normal @ b.gamma_wake[0]
@@ -765,7 +803,7 @@ class UnsteadyVLM:
         else:
             k = self._pack(b.wake, self.n_rows, *self._wake_strengths(self.n_rows, include_newest=True))
             if k:
-                kernels.add_packed_velocity(mid, b.packed, k, vel, self._single)
+                self._add_packed(mid, k, vel, self._mirror_mid if self._mirror_ok else None)
         g_seg = (self._bseg_incidence @ gamma)[: self._n_load_seg]
         f_seg = rho * g_seg[:, None] * _cross(vel, self._bseg_vec)
         if self.separation:
