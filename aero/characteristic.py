@@ -235,7 +235,8 @@ def plan_oscillation(axis: str, amplitude: float, reduced_frequency: float, tran
 
     Raises ValueError when N < MIN_STEPS_PER_CYCLE (frequency too high for the time step).
     """
-    h = options.chords_per_step(wing)
+    grid = vlm.Discretisation.resolve(wing, options)
+    h = grid.chords_per_step
     c, b = wing.root_chord, wing.span
     exact = math.pi * b / (reduced_frequency * h * c)
     n = round(exact)
@@ -243,9 +244,8 @@ def plan_oscillation(axis: str, amplitude: float, reduced_frequency: float, tran
         raise ValueError(f"{axis}_frequency = {reduced_frequency!r} (omega b/2U) gives {exact:.3g} time steps per cycle at "
                          f"U dt = {h:.4g} c; at least {MIN_STEPS_PER_CYCLE} are needed (lower the frequency or the time step)")
     k = math.pi * b / (n * h * c)
-    dt = h * c / speed
-    transient_steps = math.ceil(transient / h - 1e-9)
-    return OscillationPlan(axis, float(amplitude), float(reduced_frequency), k, 2.0 * k * speed / b, dt, n,
+    transient_steps = grid.steps(transient)
+    return OscillationPlan(axis, float(amplitude), float(reduced_frequency), k, 2.0 * k * speed / b, grid.dt(speed), n,
                            transient_steps, int(cycles))
 
 
@@ -309,7 +309,7 @@ class CharacteristicRun:
     def expected_steps(self, wing: vlm.Wing, options: vlm.SolverOptions) -> int:
         """Upper bound of the run's step count (used to start the longest runs first)."""
         travel = self.travel if self.travel is not None else self.max_travel
-        return math.ceil(travel / options.chords_per_step(wing) - 1e-9)
+        return vlm.Discretisation.resolve(wing, options).steps(travel)
 
 
 def plan_runs(wing: vlm.Wing, sigma, psi, motions: CharacteristicMotions, options: vlm.SolverOptions,

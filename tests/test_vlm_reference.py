@@ -199,7 +199,7 @@ def test_only_the_wing_carries_load(wing):
             d = np.minimum(d, np.hypot(x - a[0] - t * (b[0] - a[0]), p[:, 1] - a[1] - t * (b[1] - a[1])))
         return np.where(inside, 0.0, d)
 
-    mid = s._bseg_mid + to_apex
+    mid = s._ops.mid + to_apex
     assert np.all(distance_outside(mid) < 1e-12)
     le = lat.sep_kind == vlm.geometry.LEADING
     nodes = lat.nodes[lat.sep_nodes[np.concatenate([lat.sep_a[le], lat.sep_b[le]])]] + to_apex

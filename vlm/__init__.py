@@ -13,11 +13,13 @@ from .motion import CombinedMotion, Coning, Motion, MotionState, PitchOscillatio
 from .resources import VLMMemoryError
 from .simulate import OutsideValidatedRangeWarning, VLMResult, WakeSnapshot, simulate
 from .coefficients import COEFFICIENTS
-from .solver import PAPER, SolverOptions, StepLoads, UnsteadyVLM, VLMDivergenceError
+from .discretisation import Discretisation
+from .options import PAPER, SolverOptions
+from .solver import StepLoads, UnsteadyVLM, VLMDivergenceError
 
 __all__ = [
     "Wing", "delta_wing", "DEFAULT_ROWS", "PAPER_ROWS", "cropped_delta_wing", "rectangular_wing",
     "Motion", "MotionState", "Steady", "Coning", "PitchOscillation", "RollOscillation", "CombinedMotion", "PrescribedMotion",
     "simulate", "VLMResult", "WakeSnapshot", "OutsideValidatedRangeWarning",
-    "UnsteadyVLM", "SolverOptions", "StepLoads", "VLMDivergenceError", "VLMMemoryError", "COEFFICIENTS", "PAPER",
+    "UnsteadyVLM", "SolverOptions", "Discretisation", "StepLoads", "VLMDivergenceError", "VLMMemoryError", "COEFFICIENTS", "PAPER",
 ]

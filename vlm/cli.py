@@ -34,7 +34,8 @@ from .geometry import DEFAULT_ROWS, PAPER_ROWS, delta_wing, rectangular_wing
 from .motion import CombinedMotion, Coning, PitchOscillation, RollOscillation, Steady
 from .simulate import simulate
 from .coefficients import COEFFICIENTS, DESCRIPTIONS
-from .solver import PAPER, SolverOptions, VLMDivergenceError
+from .options import PAPER, SolverOptions
+from .solver import VLMDivergenceError
 
 PROG = "hialpha-vlm"
 SPEED = 1.0  # m/s; with a 1 m root chord, time in s equals chords travelled

@@ -12,6 +12,8 @@ from __future__ import annotations
 import math
 import os
 
+from .discretisation import Discretisation
+
 #: Smallest step, U dt, as a fraction of the lattice's row chord.  The shed-row spacing is
 #: the sheet's resolution along the flow and the core is tied to it: far below the lattice's
 #: own spacing the wake resolves what the lattice cannot see, while the wake's cost grows as
@@ -24,12 +26,6 @@ _F8, _MARGIN = 8, 1.25
 
 class VLMMemoryError(MemoryError):
     """A run would need more memory than the machine has available."""
-
-
-def rows_within(length: float, wing, options) -> int:
-    """Shed rows within ``length`` chords of travel (at least 1): the rows a wake keeps
-    (``wake_length``) or lets roll up (``rollup_length``)."""
-    return max(1, math.ceil(length / options.chords_per_step(wing) - 1e-9))
 
 
 def memory_estimate(n_panels: int, wake_rows: int) -> int:
@@ -80,19 +76,20 @@ def check_run_resources(wing, options) -> None:
     """ValueError if the step is below ``MIN_STEP_PER_ROW_CHORD`` of the row chord, and
     :class:`VLMMemoryError` if the run's :func:`memory_estimate` exceeds the available memory;
     both before the lattice is built."""
-    step = options.chords_per_step(wing) * wing.root_chord  # U dt, m
+    d = Discretisation.resolve(wing, options)
+    step = d.step_length  # U dt, m
     least = MIN_STEP_PER_ROW_CHORD * wing.row_chord
     if step < least * (1.0 - 1e-12):
         raise ValueError(
-            f"time_step {options.chords_per_step(wing):.3g} chords (U dt = {step:.3g} m) is below 1/"
+            f"time_step {d.chords_per_step:.3g} chords (U dt = {step:.3g} m) is below 1/"
             f"{1 / MIN_STEP_PER_ROW_CHORD:g} of the lattice's row chord ({wing.row_chord:.3g} m): the shed rows "
             f"would resolve far more than the lattice can see, at a cost growing as 1 / time_step^2; use "
             f"time_step >= {least / wing.root_chord:.3g} or refine the lattice (vlm.resources.MIN_STEP_PER_ROW_CHORD)")
-    wake_rows = rows_within(options.wake_length, wing, options)
+    wake_rows = d.kept_rows
     need = memory_estimate(wing.n_panels, wake_rows)
     have = available_memory()
     if have is not None and need > have:
         raise VLMMemoryError(
             f"this run needs about {_gib(need)} ({wing.n_panels} panels, {wake_rows} shed rows kept: wake_length "
-            f"{options.wake_length:g} / time_step {options.chords_per_step(wing):.3g} chords) but the machine has "
+            f"{options.wake_length:g} / time_step {d.chords_per_step:.3g} chords) but the machine has "
             f"{_gib(have)} available; use fewer rows, a longer time_step or a shorter wake_length")

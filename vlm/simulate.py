@@ -9,11 +9,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .coefficients import COEFFICIENTS
+from .discretisation import Discretisation
 from .geometry import LEADING, Wing
 from .kinematics import body_rates, body_velocity
 from .motion import Motion, MotionState
-from .solver import (SolverOptions, UnsteadyVLM, circulation_centroids, separation_node_incidence,
-                     streamwise_crossings)
+from .options import SolverOptions
+from .solver import UnsteadyVLM
+from .wake import circulation_centroids, separation_node_incidence, streamwise_crossings
 
 
 @dataclass(frozen=True, eq=False)
@@ -211,9 +213,10 @@ def simulate(
     options = options or SolverOptions()
     solver = UnsteadyVLM(wing, separation=separation, options=options, reference_speed=speed)
     c = wing.root_chord
-    per_step = options.chords_per_step(wing)
-    dt = per_step * c / speed
-    n_steps = int(np.ceil((travel if travel is not None else max_travel) / per_step - 1e-9))
+    grid = Discretisation.resolve(wing, options)
+    per_step = grid.chords_per_step
+    dt = grid.dt(speed)
+    n_steps = grid.steps(travel if travel is not None else max_travel)
     window = max(2, int(np.ceil(1.0 / per_step)))
 
     states = {k: [] for k in ("sigma", "psi", "phi", "sigma_dot", "psi_dot", "phi_dot")}
