@@ -567,7 +567,6 @@ def test_attached_flow_has_leading_edge_suction():
     "make, name",
     [
         (lambda: vlm.delta_wing(rows=0), "rows"),
-        (lambda: vlm.delta_wing(rows=2.5), "rows"),
         (lambda: vlm.delta_wing(aspect_ratio=-1), "aspect_ratio"),
         (lambda: vlm.delta_wing(root_chord=0.0), "root_chord"),
         (lambda: vlm.rectangular_wing(aspect_ratio=float("nan")), "aspect_ratio"),
@@ -587,4 +586,26 @@ def test_attached_flow_has_leading_edge_suction():
 )
 def test_invalid_inputs_raise_value_error_naming_the_parameter(make, name):
     with pytest.raises(ValueError, match=rf"\b{name}\b"):
+        make()
+
+
+@pytest.mark.parametrize(
+    "make, name",
+    [
+        (lambda: vlm.delta_wing(rows=2.5), "rows"),
+        (lambda: vlm.delta_wing(rows="10"), "rows"),
+        (lambda: vlm.delta_wing(root_chord="1"), "root_chord"),
+        (lambda: vlm.Steady(sigma="0.3"), "sigma"),
+        (lambda: vlm.SolverOptions(core=True), "core"),
+        (lambda: vlm.SolverOptions(mirror=1), "mirror"),
+        (lambda: vlm.SolverOptions(precision=None), "precision"),
+        (lambda: vlm.UnsteadyVLM(vlm.delta_wing(rows=2), options={"core": 0.5}), "options"),
+        (lambda: vlm.simulate(vlm.delta_wing(rows=2), vlm.Steady(0.2), travel="2"), "travel"),
+        (lambda: vlm.simulate(vlm.delta_wing(rows=2), vlm.Steady(0.2), travel=1.0, separation=1), "separation"),
+    ],
+)
+def test_inputs_of_the_wrong_type_raise_type_error_naming_the_parameter(make, name):
+    """The one rule of every layer: a wrong type is a TypeError, a wrong value a ValueError;
+    both name the parameter."""
+    with pytest.raises(TypeError, match=rf"\b{name}\b"):
         make()

@@ -98,7 +98,7 @@ def test_mirror_halves_the_sums_of_symmetric_flight_and_nothing_else():
         histories.append([solver.step(side if k == 4 else v, np.zeros(3)).coefficients["Cl"] for k in range(15)])
     assert abs(histories[0][-1]) > 1e-7  # the sideslip step left an asymmetric wake (round-off: 1e-14)
     np.testing.assert_allclose(histories[0], histories[1], rtol=1e-9, atol=1e-13)
-    with pytest.raises(ValueError, match="mirror"):
+    with pytest.raises(TypeError, match="mirror"):
         vlm.SolverOptions(mirror=1)
 
 
@@ -125,21 +125,21 @@ def test_bad_step_input_is_refused():
         solver.step([0.0, 0.0, 0.0], np.zeros(3))
 
 
-@pytest.mark.parametrize(("kwargs", "match"), [
-    ({"max_travel": -5.0}, "max_travel"),
-    ({"max_travel": float("nan")}, "max_travel"),
-    ({"travel": float("inf")}, "travel"),
-    ({"steady_tolerance": float("nan")}, "steady_tolerance"),
-    ({"snapshots": [float("nan")]}, "snapshots"),
-    ({"snapshots": ["late"]}, "snapshots"),
-    ({"separation": "no"}, "separation must be True or False, got 'no'"),
-    ({"progress": 1}, "progress"),
+@pytest.mark.parametrize(("kwargs", "error", "match"), [
+    ({"max_travel": -5.0}, ValueError, "max_travel"),
+    ({"max_travel": float("nan")}, ValueError, "max_travel"),
+    ({"travel": float("inf")}, ValueError, "travel"),
+    ({"steady_tolerance": float("nan")}, ValueError, "steady_tolerance"),
+    ({"snapshots": [float("nan")]}, ValueError, "snapshots"),
+    ({"snapshots": ["late"]}, ValueError, "snapshots"),
+    ({"separation": "no"}, TypeError, "separation must be True or False, got 'no'"),
+    ({"progress": 1}, TypeError, "progress"),
 ])
-def test_simulate_refuses_bad_arguments(kwargs, match):
+def test_simulate_refuses_bad_arguments(kwargs, error, match):
     """Every argument of simulate is checked before the run: a negative or NaN length, a NaN
-    tolerance or snapshot, and a truthy string for a boolean (which would have run with
-    separation) are refused, naming the argument and the value."""
-    with pytest.raises(ValueError, match=match):
+    tolerance or snapshot (ValueError), and a truthy string for a boolean, which would have
+    run with separation (TypeError), are refused, naming the argument and the value."""
+    with pytest.raises(error, match=match):
         vlm.simulate(vlm.delta_wing(rows=3), vlm.Steady(0.3), **kwargs)
 
 

@@ -18,24 +18,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import _checks
+
 INTERIOR, LEADING, TRAILING, SIDE, FRONT = 0, 1, 2, 3, 4
 EDGE_KIND_NAMES = {INTERIOR: "interior", LEADING: "leading", TRAILING: "trailing", SIDE: "side", FRONT: "front"}
-
-
-def _positive_int(name, value, minimum=1):
-    if isinstance(value, bool) or int(value) != value or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
-
-
-def _positive_float(name, value):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a positive finite number, got {value!r}") from None
-    if not np.isfinite(v) or v <= 0.0:
-        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
-    return v
 
 
 @dataclass(frozen=True, eq=False)
@@ -180,9 +166,9 @@ def delta_wing(aspect_ratio: float = 1.0, rows: int = DEFAULT_ROWS, root_chord: 
     root_chord : float
         Root chord c, m (> 0).
     """
-    aspect_ratio = _positive_float("aspect_ratio", aspect_ratio)
-    rows = _positive_int("rows", rows)
-    c = _positive_float("root_chord", root_chord)
+    aspect_ratio = _checks.positive("aspect_ratio", aspect_ratio)
+    rows = _checks.integer("rows", rows, 1)
+    c = _checks.positive("root_chord", root_chord)
     b = aspect_ratio * c / 2.0
     n = rows
     dx, dy = c / n, 0.5 * b / n
@@ -226,14 +212,11 @@ def cropped_delta_wing(leading_edge_sweep: float = float(np.arctan(4.0)), taper:
     root_chord : float
         Root chord c, m (> 0).
     """
-    sweep = float(leading_edge_sweep)
-    if not (np.isfinite(sweep) and 0.0 < sweep < np.pi / 2):
-        raise ValueError(f"leading_edge_sweep must be in (0, pi/2) rad, got {leading_edge_sweep!r} (degrees given? use numpy.radians)")
-    rows = _positive_int("rows", rows)
-    c = _positive_float("root_chord", root_chord)
-    taper = float(taper)
-    if not (np.isfinite(taper) and 0.0 <= taper < 1.0):
-        raise ValueError(f"taper (tip chord / root chord) must be in [0, 1), got {taper!r}")
+    sweep = _checks.real("leading_edge_sweep", leading_edge_sweep, 0.0, np.pi / 2, low_open=True, high_open=True,
+                         what=" of radians (degrees given? use numpy.radians)")
+    rows = _checks.integer("rows", rows, 1)
+    c = _checks.positive("root_chord", root_chord)
+    taper = _checks.real("taper (tip chord / root chord)", taper, 0.0, 1.0, high_open=True)
     le_rows_exact = (1.0 - taper) * rows
     le_rows = round(le_rows_exact)
     if le_rows < 1 or abs(le_rows - le_rows_exact) > 1e-9:
@@ -268,10 +251,10 @@ def rectangular_wing(aspect_ratio: float, rows: int = 4, columns: int = 13, chor
     The leading edge (kind :data:`FRONT`, never separating) lies at x = 0, the trailing edge at
     x = -chord, the side edges (kind :data:`SIDE`) at y = +-b/2 with b = aspect_ratio * chord.
     """
-    aspect_ratio = _positive_float("aspect_ratio", aspect_ratio)
-    rows = _positive_int("rows", rows)
-    columns = _positive_int("columns", columns)
-    c = _positive_float("chord", chord)
+    aspect_ratio = _checks.positive("aspect_ratio", aspect_ratio)
+    rows = _checks.integer("rows", rows, 1)
+    columns = _checks.integer("columns", columns, 1)
+    c = _checks.positive("chord", chord)
     b = aspect_ratio * c
     dx, dy = c / rows, b / columns
     nodes = [(-i * dx, -b / 2 + j * dy, 0.0) for i in range(rows + 1) for j in range(columns + 1)]

@@ -16,6 +16,8 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
+from . import _checks
+
 _HALF_PI = 0.5 * np.pi
 
 
@@ -30,18 +32,8 @@ class MotionState(NamedTuple):
     phi_dot: float
 
 
-def _finite(name, value):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a finite number, got {value!r}") from None
-    if not np.isfinite(v):
-        raise ValueError(f"{name} must be a finite number, got {value!r}")
-    return v
-
-
 def _sigma(name, value):
-    v = _finite(name, value)
+    v = _checks.real(name, value)
     if not -_HALF_PI < v < _HALF_PI:
         raise ValueError(
             f"{name} must be an angle in radians in (-pi/2, pi/2), got {value!r}"
@@ -51,7 +43,7 @@ def _sigma(name, value):
 
 
 def _psi(name, value):
-    v = _finite(name, value)
+    v = _checks.real(name, value)
     if not -np.pi <= v <= np.pi:
         raise ValueError(
             f"{name} must be an angle in radians in [-pi, pi], got {value!r} (degrees given? use numpy.radians)"
@@ -60,14 +52,14 @@ def _psi(name, value):
 
 
 def _amplitude(name, value, limit):
-    v = _finite(name, value)
+    v = _checks.real(name, value)
     if not 0.0 <= v < limit:
         raise ValueError(f"{name} must be an amplitude in radians in [0, {limit:.4g}), got {value!r}")
     return v
 
 
 def _frequency(name, value):
-    v = _finite(name, value)
+    v = _checks.real(name, value)
     if v <= 0.0:
         raise ValueError(f"{name} must be a circular frequency > 0 rad/s, got {value!r}")
     return v
@@ -112,7 +104,7 @@ class Coning(Motion):
     def __post_init__(self):
         object.__setattr__(self, "sigma", _sigma("sigma", self.sigma))
         object.__setattr__(self, "psi", _psi("psi", self.psi))
-        object.__setattr__(self, "rate", _finite("rate", self.rate))
+        object.__setattr__(self, "rate", _checks.real("rate", self.rate))
 
     def state(self, t):
         t = np.asarray(t, dtype=float)
@@ -202,11 +194,11 @@ class CombinedMotion(Motion):
         object.__setattr__(self, "psi0", _psi("psi0", self.psi0))
         object.__setattr__(self, "psi1", _amplitude("psi1", self.psi1, np.pi))
         for name in ("omega1", "omega2"):
-            v = _finite(name, getattr(self, name))
+            v = _checks.real(name, getattr(self, name))
             if v < 0:
                 raise ValueError(f"{name} must be a circular frequency >= 0 rad/s, got {v!r}")
             object.__setattr__(self, name, v)
-        object.__setattr__(self, "omega3", _finite("omega3", self.omega3))
+        object.__setattr__(self, "omega3", _checks.real("omega3", self.omega3))
 
     def state(self, t):
         t = np.asarray(t, dtype=float)

@@ -5,8 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
+from . import _checks
 from .geometry import Wing
 
 #: Default ``SolverOptions.bound_core``: with the default step (one row chord) and core (half
@@ -117,34 +116,25 @@ class SolverOptions:
     clearance: float = 1.0
 
     def __post_init__(self):
-        def positive(name, low=0.0, high=np.inf, closed_low=False, closed_high=False):
-            v = getattr(self, name)
-            ok = isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v)
-            ok = ok and (v >= low if closed_low else v > low) and (v <= high if closed_high else v < high)
-            if not ok:
-                bound = ("[" if closed_low else "(") + f"{low}, {high}" + ("]" if closed_high else ")")
-                raise ValueError(f"{name} must be a number in {bound}, got {v!r}")
+        def number(name, low, high, closed_low=False, closed_high=False):
+            _checks.real(name, getattr(self, name), low, high, low_open=not closed_low, high_open=not closed_high)
 
         if self.time_step is not None:
-            positive("time_step", 0.0, 10.0)
-        positive("core", 0.0, 100.0, closed_low=True)
-        positive("core_growth", 0.0, 1e3)
-        positive("shed_core", 0.0, 1.0, closed_high=True)  # a fraction of core
-        positive("bound_core", 0.0, 1.0, closed_low=True, closed_high=True)  # a fraction of core
-        positive("launch_fraction", 0.0, 2.0)
-        positive("wake_length", 0.0, 1e3)
-        positive("rollup_length", 0.0, 1e3)
-        positive("moment_reference", -10.0, 10.0)
-        positive("max_wake_speed", 0.0, 1e6)
-        positive("clearance", 0.0, 100.0, closed_low=True)
-        if self.kutta not in ("implicit", "lagged"):
-            raise ValueError(f"kutta must be 'lagged' or 'implicit', got {self.kutta!r}")
-        if not isinstance(self.mirror, bool):
-            raise ValueError(f"mirror must be True or False, got {self.mirror!r}")
-        if self.precision not in ("double", "mixed"):
-            raise ValueError(f"precision must be 'double' or 'mixed', got {self.precision!r}")
-        if self.convection not in ("heun", "euler"):
-            raise ValueError(f"convection must be 'heun' or 'euler', got {self.convection!r}")
+            number("time_step", 0.0, 10.0)
+        number("core", 0.0, 100.0, closed_low=True)
+        number("core_growth", 0.0, 1e3)
+        number("shed_core", 0.0, 1.0, closed_high=True)  # a fraction of core
+        number("bound_core", 0.0, 1.0, closed_low=True, closed_high=True)  # a fraction of core
+        number("launch_fraction", 0.0, 2.0)
+        number("wake_length", 0.0, 1e3)
+        number("rollup_length", 0.0, 1e3)
+        number("moment_reference", -10.0, 10.0)
+        number("max_wake_speed", 0.0, 1e6)
+        number("clearance", 0.0, 100.0, closed_low=True)
+        _checks.choice("kutta", self.kutta, ("lagged", "implicit"))
+        _checks.flag("mirror", self.mirror)
+        _checks.choice("precision", self.precision, ("double", "mixed"))
+        _checks.choice("convection", self.convection, ("heun", "euler"))
 
     def chords_per_step(self, wing: Wing) -> float:
         return self.time_step if self.time_step is not None else wing.row_chord / wing.root_chord

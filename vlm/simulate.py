@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import _checks
 from .coefficients import COEFFICIENTS
 from .discretisation import Discretisation
 from .geometry import LEADING, Wing
@@ -187,23 +188,16 @@ def simulate(
         Show a progress bar (tqdm).
     """
     if not isinstance(motion, Motion):
-        raise ValueError(f"motion must be a vlm motion (vlm.Steady, vlm.Coning, ...), got {type(motion).__name__}")
-    if not (isinstance(speed, (int, float)) and np.isfinite(speed) and speed > 0):
-        raise ValueError(f"speed must be a positive number of m/s, got {speed!r}")
+        raise TypeError(f"motion must be a vlm motion (vlm.Steady, vlm.Coning, ...), got {type(motion).__name__}")
+    _checks.positive("speed", speed, " of m/s")
     if travel is None and not motion.steady_in_body_axes:
         raise ValueError(f"travel (chords) is required for {type(motion).__name__}: only steady motions stop by themselves")
-    def positive_number(name, value):
-        ok = isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, (bool, np.bool_))
-        if not (ok and np.isfinite(value) and value > 0):
-            raise ValueError(f"{name} must be a positive finite number, got {value!r}")
-
     if travel is not None:
-        positive_number("travel (chords)", travel)
-    positive_number("max_travel (chords)", max_travel)
-    positive_number("steady_tolerance", steady_tolerance)
-    for name, flag in (("separation", separation), ("progress", progress)):
-        if not isinstance(flag, (bool, np.bool_)):
-            raise ValueError(f"{name} must be True or False, got {flag!r}")
+        _checks.positive("travel (chords)", travel)
+    _checks.positive("max_travel (chords)", max_travel)
+    _checks.positive("steady_tolerance", steady_tolerance)
+    _checks.flag("separation", separation)
+    _checks.flag("progress", progress)
     try:
         wanted = sorted(float(s) for s in snapshots)
     except (TypeError, ValueError):

@@ -29,7 +29,7 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse
 
-from . import kernels
+from . import _checks, kernels
 from .diagnostics import SolverDiagnostics
 from .discretisation import Discretisation
 from .geometry import Wing
@@ -115,12 +115,13 @@ class UnsteadyVLM(SolverDiagnostics):
     def __init__(self, wing: Wing, separation: bool = True, options: SolverOptions | None = None,
                  reference_speed: float = 1.0, density: float = 1.0):
         if not isinstance(wing, Wing):
-            raise ValueError(f"wing must be a vlm.Wing (from vlm.delta_wing, ...), got {type(wing).__name__}")
+            raise TypeError(f"wing must be a vlm.Wing (from vlm.delta_wing, ...), got {type(wing).__name__}")
         options = options or SolverOptions()
-        if not (np.isfinite(reference_speed) and reference_speed > 0):
-            raise ValueError(f"reference_speed must be > 0 m/s, got {reference_speed!r}")
-        if not (np.isfinite(density) and density > 0):
-            raise ValueError(f"density must be > 0 kg/m^3, got {density!r}")
+        if not isinstance(options, SolverOptions):
+            raise TypeError(f"options must be a vlm.SolverOptions, got {type(options).__name__}")
+        _checks.flag("separation", separation)
+        _checks.positive("reference_speed", reference_speed, " of m/s")
+        _checks.positive("density", density, " of kg/m^3")
         check_run_resources(wing, options)  # the step, and the memory, before anything large is allocated
         self.wing = wing
         self.separation = bool(separation)
