@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 import vlm
+from vlm import _checks
 from vlm.simulate import validated_range_warning
 
 from .characteristic import (
@@ -60,7 +61,7 @@ from .executors import (  # noqa: F401  (likewise the executors')
     default_executor,
     unguarded_main_script,
 )
-from .tables import Tables
+from .tables import Tables, angle_grid
 
 # ---------------------------------------------------------------------------- errors, events
 class RunDivergedError(vlm.VLMDivergenceError):
@@ -139,50 +140,29 @@ def _execute(wing: vlm.Wing, run: CharacteristicRun, options: vlm.SolverOptions,
 
 
 # ---------------------------------------------------------------------------- validation
-def _grid(name: str, values) -> np.ndarray:
-    try:
-        g = np.array(values, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a sequence of angles in radians, got {values!r}") from None
-    if g.ndim > 1:
-        raise ValueError(f"{name} must be a 1-D sequence of angles in radians, got shape {g.shape}")
-    g = g.reshape(-1)
-    if g.size == 0:
-        raise ValueError(f"{name} grid is empty: give at least one angle in radians")
-    if not np.all(np.isfinite(g)):
-        raise ValueError(f"{name} grid must be finite angles in radians, got {g.tolist()}")
-    if np.any(np.abs(g) >= np.pi / 2):
-        raise ValueError(f"{name} grid must lie strictly within +-pi/2 rad, got {g.tolist()} (degrees given? use numpy.radians)")
-    if np.any(np.diff(g) <= 0):
-        raise ValueError(f"{name} grid must be strictly increasing, got {g.tolist()} rad")
-    return g
-
-
 def _validate(wing, sigma, psi, executor, motions, options, separation, speed, workers, numba_threads, cache_dir,
               on_run):
     if not isinstance(wing, vlm.Wing):
-        raise ValueError(f"wing must be a vlm.Wing (from vlm.delta_wing, ...), got {type(wing).__name__}")  # noqa: TRY004 - the project's rule: ValueError naming the value
-    sigma, psi = _grid("sigma", sigma), _grid("psi", psi)
+        raise TypeError(f"wing must be a vlm.Wing (from vlm.delta_wing, ...), got {type(wing).__name__}")
+    sigma, psi = angle_grid("sigma", sigma, strict=True), angle_grid("psi", psi, strict=True)
     if executor is not None and not isinstance(executor, cf.Executor):
-        raise ValueError(f"executor must be a concurrent.futures.Executor (or None for a local process pool), "
-                         f"got {type(executor).__name__}")
+        raise TypeError(f"executor must be a concurrent.futures.Executor (or None for a local process pool), "
+                        f"got {type(executor).__name__}")
     motions = CharacteristicMotions() if motions is None else motions
     if not isinstance(motions, CharacteristicMotions):
-        raise ValueError(f"motions must be an aero.CharacteristicMotions, got {type(motions).__name__}")  # noqa: TRY004 - the project's rule: ValueError naming the value
+        raise TypeError(f"motions must be an aero.CharacteristicMotions, got {type(motions).__name__}")
     options = vlm.SolverOptions() if options is None else options
     if not isinstance(options, vlm.SolverOptions):
-        raise ValueError(f"options must be a vlm.SolverOptions, got {type(options).__name__}")  # noqa: TRY004 - the project's rule: ValueError naming the value
-    if not isinstance(separation, (bool, np.bool_)):
-        raise ValueError(f"separation must be True or False, got {separation!r}")  # noqa: TRY004 - the project's rule: ValueError naming the value
-    if isinstance(speed, bool) or not isinstance(speed, (int, float)) or not math.isfinite(speed) or speed <= 0:
-        raise ValueError(f"speed must be a positive number of m/s, got {speed!r}")
+        raise TypeError(f"options must be a vlm.SolverOptions, got {type(options).__name__}")
+    _checks.flag("separation", separation)
+    _checks.positive("speed", speed, " of m/s")
     for name, v in (("workers", workers), ("numba_threads", numba_threads)):
-        if v is not None and (isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1):
-            raise ValueError(f"{name} must be a positive integer or None, got {v!r}")
+        if v is not None:
+            _checks.integer(f"{name} (or None)", v, 1)
     if on_run is not None and not callable(on_run):
-        raise ValueError(f"on_run must be a callable taking an aero.build.RunEvent, got {on_run!r}")
+        raise TypeError(f"on_run must be a callable taking an aero.build.RunEvent, got {on_run!r}")
     if cache_dir is not None and not isinstance(cache_dir, (str, os.PathLike)):
-        raise ValueError(f"cache_dir must be a folder path, None or False, got {cache_dir!r}")
+        raise TypeError(f"cache_dir must be a folder path, None or False, got {cache_dir!r}")
     if cache_dir is not None and Path(cache_dir).exists() and not Path(cache_dir).is_dir():
         raise ValueError(f"cache_dir must be a directory (created if missing), got the file {os.fspath(cache_dir)!r}")
     worst = float(np.max(np.abs(sigma))) + motions.pitch_amplitude
@@ -466,7 +446,7 @@ def main(argv=None) -> int:
     except vlm.VLMDivergenceError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 3
-    except ValueError as exc:
+    except (TypeError, ValueError) as exc:  # bad input
         print(f"error: {exc}", file=sys.stderr)
         return 2
     wall = time.perf_counter() - start

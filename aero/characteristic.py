@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 import vlm
+from vlm import _checks
 from vlm import COEFFICIENTS
 
 KINDS = ("steady", "coning", "pitch", "roll")
@@ -62,23 +63,6 @@ ATTACHED_TRANSIENT_MARGIN = 1.0
 
 def _deg(x: float) -> str:
     return f"{math.degrees(x):.6g} deg"
-
-
-def _number(name, value, low=None, high=None, low_open=True, high_open=True, hint=""):
-    """Validate one real setting; returns it as float."""
-    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
-    v = float(value) if ok else math.nan
-    ok = ok and math.isfinite(v)
-    if ok and low is not None:
-        ok = v > low if low_open else v >= low
-    if ok and high is not None:
-        ok = v < high if high_open else v <= high
-    if not ok:
-        lo = "-inf" if low is None else f"{low:.6g}"
-        hi = "inf" if high is None else f"{high:.6g}"
-        interval = ("(" if low_open else "[") + f"{lo}, {hi}" + (")" if high_open else "]")
-        raise ValueError(f"{name} must be a finite number in {interval}{hint}, got {value!r}")
-    return v
 
 
 # ---------------------------------------------------------------------------- settings
@@ -148,8 +132,8 @@ class CharacteristicMotions:
                              f"got {self.coning_rates!r}") from None
         if not rates:
             raise ValueError("coning_rates must hold at least one dimensionless rate phi_dot b/2U, got an empty sequence")
-        rates = tuple(_number("coning_rates", r, 0.0, MAX_CONING_RATE, high_open=False,
-                              hint=" (dimensionless phi_dot b/2U; negative rates are the mirror image of psi -> -psi)")
+        rates = tuple(_checks.real("coning_rates", r, 0.0, MAX_CONING_RATE, low_open=True,
+                                   what=" (dimensionless phi_dot b/2U; negative rates are the mirror image of psi -> -psi)")
                       for r in rates)
         if len(set(rates)) != len(rates):
             raise ValueError(f"coning_rates must be distinct, got {rates!r}")
@@ -159,18 +143,19 @@ class CharacteristicMotions:
             hint = " rad (below the paper's 2 deg)"
             if isinstance(v, (int, float)) and not isinstance(v, bool) and 1.0 <= abs(v) < 90.0:
                 hint += "; degrees given? use numpy.radians"
-            object.__setattr__(self, name, _number(name, v, 0.0, MAX_AMPLITUDE, hint=hint))
+            object.__setattr__(self, name, _checks.real(name, v, 0.0, MAX_AMPLITUDE, low_open=True,
+                                                                     high_open=True, what=hint))
         for name in ("pitch_frequency", "roll_frequency"):
-            object.__setattr__(self, name, _number(name, getattr(self, name), 0.0, None,
-                                                   hint=" (reduced frequency omega b/2U)"))
+            object.__setattr__(self, name, _checks.real(name, getattr(self, name), 0.0, None, low_open=True,
+                                                        what=" (reduced frequency omega b/2U)"))
         if self.transient is not None:
-            object.__setattr__(self, "transient", _number("transient", self.transient, 0.0, None, low_open=False,
-                                                          hint=" chords (or None for the default)"))
-        if isinstance(self.cycles, bool) or not isinstance(self.cycles, (int, np.integer)) or self.cycles < 2:
-            raise ValueError(f"cycles must be an integer >= 2 (the last two are compared), got {self.cycles!r}")
-        object.__setattr__(self, "cycles", int(self.cycles))
-        object.__setattr__(self, "steady_tolerance", _number("steady_tolerance", self.steady_tolerance, 0.0, None))
-        object.__setattr__(self, "max_travel", _number("max_travel", self.max_travel, 0.0, None, hint=" chords"))
+            object.__setattr__(self, "transient", _checks.real("transient", self.transient, 0.0, None,
+                                                               what=" chords (or None for the default)"))
+        object.__setattr__(self, "cycles", _checks.integer("cycles (the last two are compared)", self.cycles, 2))
+        object.__setattr__(self, "steady_tolerance", _checks.real("steady_tolerance", self.steady_tolerance, 0.0, None,
+                                                                             low_open=True))
+        object.__setattr__(self, "max_travel", _checks.real("max_travel", self.max_travel, 0.0, None, low_open=True,
+                                                                       what=" chords"))
 
     def to_dict(self) -> dict:
         """JSON-friendly copy of the parameters (tables record it)."""

@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 import vlm
+from vlm import _checks
 from vlm import COEFFICIENTS, Wing
 
 SCHEMA = "hialpha.tobak-schiff-tables"
@@ -114,14 +115,14 @@ def _seal_problems(header: dict, arrays: dict) -> list:
     return problems
 
 
-def _grid(name, values):
-    g = np.array(values, dtype=float).reshape(-1)
-    if g.size < 1 or not np.all(np.isfinite(g)):
-        raise ValueError(f"{name} grid must be a non-empty list of finite angles in radians, got {values!r}")
-    if np.any(np.diff(g) <= 0):
-        raise ValueError(f"{name} grid must be strictly increasing, got {np.degrees(g).round(6).tolist()} deg")
-    if np.max(np.abs(g)) > np.pi / 2:
-        raise ValueError(f"{name} grid must lie within +-90 deg (radians expected), got max |{name}| = {np.max(np.abs(g)):.4g}")
+def angle_grid(name: str, values, strict: bool = False) -> np.ndarray:
+    """``values`` as a read-only float array of angles in radians: 1-D, finite, strictly
+    increasing and within +-pi/2 (``strict``: strictly within, as a build needs)."""
+    g = _checks.increasing_grid(name, values, " (angles in radians)")
+    worst = float(np.max(np.abs(g)))
+    if worst > np.pi / 2 or (strict and worst == np.pi / 2):
+        raise ValueError(f"{name} grid must lie {'strictly ' if strict else ''}within +-pi/2 rad, got max |{name}| = "
+                         f"{worst:.4g} (degrees given? use numpy.radians)")
     g.setflags(write=False)
     return g
 
@@ -163,8 +164,8 @@ class Tables:
     version: str = field(default_factory=code_version)
 
     def __post_init__(self):
-        sigma = _grid("sigma", self.sigma)
-        psi = _grid("psi", self.psi)
+        sigma = angle_grid("sigma", self.sigma)
+        psi = angle_grid("psi", self.psi)
         object.__setattr__(self, "sigma", sigma)
         object.__setattr__(self, "psi", psi)
         shape = (sigma.size, psi.size)

@@ -20,7 +20,7 @@ def run_or_exit_code(run, args):
     except vlm.VLMDivergenceError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return None, DIVERGED
-    except ValueError as exc:
+    except (TypeError, ValueError) as exc:  # bad input
         print(f"error: {exc}", file=sys.stderr)
         return None, BAD_INPUT
 

@@ -89,30 +89,32 @@ def _entries(folder):
 
 
 # ---------------------------------------------------------------------------- input checks
-@pytest.mark.parametrize("change, match", [
-    ({"wing": vlm.delta_wing().describe()}, "wing must be a vlm.Wing"),
-    ({"sigma": [20.0, 25.0]}, "sigma grid .*degrees given"),
-    ({"psi": []}, "psi grid is empty"),
-    ({"sigma": DEG([25.0, 20.0])}, "sigma grid must be strictly increasing"),
-    ({"sigma": DEG([[20.0, 25.0]])}, "sigma must be a 1-D"),
-    ({"psi": [0.0, float("nan")]}, "psi grid must be finite"),
-    ({"sigma": [1.565]}, "pitch amplitude reaches"),
-    ({"executor": "pool"}, "executor must be a concurrent.futures.Executor"),
-    ({"motions": {"pitch_amplitude": 0.01}}, "motions must be an aero.CharacteristicMotions"),
-    ({"options": {"core": 0.5}}, "options must be a vlm.SolverOptions"),
-    ({"separation": "yes"}, "separation must be True or False"),
-    ({"speed": 0.0}, "speed must be a positive number"),
-    ({"workers": 0}, "workers must be a positive integer"),
-    ({"on_run": "print"}, "on_run must be a callable"),
-    ({"cache_dir": __file__}, "cache_dir must be a directory"),
-    ({"motions": CharacteristicMotions(pitch_frequency=3.0)}, "pitch_frequency = 3.0 .*steps per cycle"),
+@pytest.mark.parametrize("change, error, match", [
+    ({"wing": vlm.delta_wing().describe()}, TypeError, "wing must be a vlm.Wing"),
+    ({"sigma": [20.0, 25.0]}, ValueError, "sigma grid .*degrees given"),
+    ({"psi": []}, ValueError, "psi grid must be a non-empty"),
+    ({"sigma": DEG([25.0, 20.0])}, ValueError, "sigma grid must be strictly increasing"),
+    ({"sigma": DEG([[20.0, 25.0]])}, ValueError, "sigma grid must be a non-empty 1-D"),
+    ({"psi": [0.0, float("nan")]}, ValueError, "psi grid must be .*finite"),
+    ({"sigma": [1.565]}, ValueError, "pitch amplitude reaches"),
+    ({"executor": "pool"}, TypeError, "executor must be a concurrent.futures.Executor"),
+    ({"motions": {"pitch_amplitude": 0.01}}, TypeError, "motions must be an aero.CharacteristicMotions"),
+    ({"options": {"core": 0.5}}, TypeError, "options must be a vlm.SolverOptions"),
+    ({"separation": "yes"}, TypeError, "separation must be True or False"),
+    ({"speed": 0.0}, ValueError, r"speed must be a finite number in \(0"),
+    ({"workers": 0}, ValueError, "workers .*must be an integer in \\[1"),
+    ({"workers": 2.0}, TypeError, "workers .*must be an integer"),
+    ({"on_run": "print"}, TypeError, "on_run must be a callable"),
+    ({"cache_dir": __file__}, ValueError, "cache_dir must be a directory"),
+    ({"motions": CharacteristicMotions(pitch_frequency=3.0)}, ValueError, "pitch_frequency = 3.0 .*steps per cycle"),
 ])
-def test_bad_input_raises_value_error_naming_the_value(change, match):
+def test_bad_input_raises_naming_the_value(change, error, match):
+    """A wrong type raises TypeError, a wrong value ValueError, each naming the value."""
     args = {"wing": SEP_WING, "sigma": DEG([25.0]), "psi": DEG([0.0]), "executor": SerialExecutor()}
     kwargs = {"progress": False}
     for k, v in change.items():
         (args if k in args else kwargs)[k] = v
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(error, match=match):
         build_tables(args["wing"], args["sigma"], args["psi"], args["executor"], **kwargs)
 
 
@@ -458,7 +460,7 @@ def test_the_python_api_honours_the_cache_environment_variable(monkeypatch, tmp_
     monkeypatch.delenv("HIALPHA_CACHE")
     _small(SerialExecutor())
     assert sorted((tmp_path / "env").glob("run-*.npz")) == stored
-    with pytest.raises(ValueError, match="cache_dir"):
+    with pytest.raises(TypeError, match="cache_dir"):
         _small(SerialExecutor(), cache_dir=3)
 
 

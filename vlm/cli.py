@@ -415,7 +415,7 @@ def main(argv=None) -> int:
             if not args.attached:
                 attached = {**run, "separation": False, "progress": False}
                 loading["attached"] = simulate(wing, motion, travel=float(result.travel[-1]), **attached)
-    except ValueError as exc:
+    except (TypeError, ValueError) as exc:  # bad input
         return _error(exc, 2)
     except VLMDivergenceError as exc:
         return _error(exc, 3)
