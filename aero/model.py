@@ -44,6 +44,8 @@ from dataclasses import asdict, dataclass
 import casadi as ca
 import numpy as np
 
+from vlm import _checks
+
 from vlm import COEFFICIENTS
 
 from .tables import TERMS, Tables
@@ -145,8 +147,7 @@ def transfer_moments(coefficients, from_reference, to_reference, *, span, root_c
         raise ValueError(f"coefficients must hold {COEFFICIENTS}, missing {missing}")
     for name, v in (("from_reference", from_reference), ("to_reference", to_reference),
                     ("span", span), ("root_chord", root_chord)):
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise ValueError(f"{name} must be a finite number, got {v!r}")
+        _checks.real(name, v)
     if span <= 0 or root_chord <= 0:
         raise ValueError(f"span and root_chord must be positive, got span = {span!r}, root_chord = {root_chord!r}")
     dh = float(to_reference) - float(from_reference)
@@ -168,10 +169,7 @@ def transfer_tables(tables: Tables, moment_reference: float) -> Tables:
     """
     if not isinstance(tables, Tables):
         raise TypeError(f"tables must be aero.Tables, got {type(tables).__name__}")
-    if (isinstance(moment_reference, bool) or not isinstance(moment_reference, (int, float))
-            or not math.isfinite(moment_reference)):
-        raise ValueError(f"moment_reference must be a finite number (x/c aft of the apex), got {moment_reference!r}")
-    ref = float(moment_reference)
+    ref = _checks.real("moment_reference", moment_reference, what=" (x/c aft of the apex)")
     if ref == tables.moment_reference:
         return tables
     terms = {t: transfer_moments(tables.term(t), tables.moment_reference, ref,

@@ -39,6 +39,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from vlm import _checks
+
 import aero
 from vlm import COEFFICIENTS
 
@@ -77,13 +79,6 @@ class AeroLoads:
     coefficients: dict
     wing_coefficients: dict
     airdata: dict
-
-
-def _check_vector(name, value, unit):
-    a = np.asarray(value, dtype=float).reshape(-1)
-    if a.shape != (3,) or not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be 3 finite numbers ({unit}, body axes), got {value!r}")
-    return a
 
 
 def _coefficients_sym(force_b, moment_b, speed, aircraft):
@@ -212,8 +207,8 @@ class SymbolicAero(AeroBlock):
         Raises ValueError for non-finite input and, for :class:`TableAero`, outside the
         tables' valid box (the message names the variable, its value and the range).
         """
-        v = _check_vector("v_cg_b", v_cg_b, "m/s")
-        w = _check_vector("omega_b", omega_b, "rad/s")
+        v = _checks.vector("v_cg_b", v_cg_b, 3, " (m/s, body axes)")
+        w = _checks.vector("omega_b", omega_b, 3, " (rad/s, body axes)")
         if not np.linalg.norm(v) > 0:
             raise ValueError("v_cg_b must be non-zero: the aerodynamic angles need an airspeed")
         uu = self._controls(u)

@@ -33,6 +33,8 @@ from types import MappingProxyType
 import casadi as ca
 import numpy as np
 
+from vlm import _checks
+
 from vlm import COEFFICIENTS
 
 from .rigid_body import cross
@@ -83,16 +85,7 @@ def check_inertia(inertia) -> np.ndarray:
 
 # ---------------------------------------------------------------------------- validation
 def _number(name, value, unit, positive=False, low=None, high=None):
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise ValueError(f"{name} must be a number ({unit}), got {value!r}")  # noqa: TRY004 - the project's rule: ValueError naming the value (files give values, not types)
-    v = float(value)
-    if not math.isfinite(v):
-        raise ValueError(f"{name} must be finite ({unit}), got {value!r}")
-    if positive and v <= 0:
-        raise ValueError(f"{name} must be > 0 {unit}, got {value!r}")
-    if low is not None and v < low or high is not None and v > high:
-        raise ValueError(f"{name} must lie in [{low}, {high}] {unit}, got {value!r}")
-    return v
+    return _checks.real(name, value, 0.0 if positive else low, high, low_open=positive, what=f" ({unit})")
 
 
 def _unknown(kind, key, known):
@@ -143,7 +136,7 @@ class Aircraft:
 
     def __post_init__(self):
         if not isinstance(self.name, str):
-            raise ValueError(f"name must be a string, got {self.name!r}")  # noqa: TRY004 - the project's rule: ValueError naming the value (files give values, not types)
+            raise TypeError(f"name must be a string, got {self.name!r}")
         object.__setattr__(self, "mass", _number("mass", self.mass, "kg", positive=True))
         object.__setattr__(self, "inertia", check_inertia(self.inertia))
         for key, unit in (("area", "m^2"), ("span", "m"), ("chord", "m"), ("density", "kg/m^3")):
@@ -151,7 +144,7 @@ class Aircraft:
         object.__setattr__(self, "cg", _number("cg", self.cg, "x/c aft of the apex", low=-10.0, high=10.0))
         object.__setattr__(self, "cg_z", _number("cg_z", self.cg_z, "m"))
         if not isinstance(self.increments, dict | MappingProxyType):
-            raise ValueError(f"increments must be a mapping name -> value, got {type(self.increments).__name__}")  # noqa: TRY004 - the project's rule: ValueError naming the value (files give values, not types)
+            raise TypeError(f"increments must be a mapping name -> value, got {type(self.increments).__name__}")
         inc = {}
         for key, value in self.increments.items():
             if key not in INCREMENT_NAMES:
@@ -161,13 +154,13 @@ class Aircraft:
             raise ValueError(f"increment CD0 (friction drag) must be >= 0, got {inc['CD0']!r}")
         object.__setattr__(self, "increments", MappingProxyType(inc))
         if not isinstance(self.controls, dict | MappingProxyType):
-            raise ValueError(f"controls must be a mapping name -> {{coefficient: value}}, got {type(self.controls).__name__}")  # noqa: TRY004 - the project's rule: ValueError naming the value (files give values, not types)
+            raise TypeError(f"controls must be a mapping name -> {{coefficient: value}}, got {type(self.controls).__name__}")
         controls = {}
         for name, derivs in self.controls.items():
             if not (isinstance(name, str) and name.isidentifier()):
                 raise ValueError(f"control names must be identifiers, got {name!r}")
             if not isinstance(derivs, dict | MappingProxyType):
-                raise ValueError(f"controls[{name!r}] must map coefficient names to increments per rad, got {derivs!r}")  # noqa: TRY004 - the project's rule: ValueError naming the value (files give values, not types)
+                raise TypeError(f"controls[{name!r}] must map coefficient names to increments per rad, got {derivs!r}")
             d = {}
             for k, value in derivs.items():
                 if k not in COEFFICIENTS:
@@ -238,14 +231,15 @@ class Aircraft:
         optional ``Ixy``, ``Ixz``, ``Iyz``) are required; ``name``, ``cg_below_wing_m``
         (default 0), ``density_kg_m3`` (default 1.225) and the tables ``[increments]`` and
         ``[controls.<name>]`` (default none) are optional.  Unknown or missing keys and bad
-        values raise ValueError naming the key and ``source``.
+        values raise ValueError, values of the wrong type TypeError, naming the key and
+        ``source``.
         """
         top = {"name": "name", "mass_kg": "mass", "density_kg_m3": "density", "area_m2": "area",
                "span_m": "span", "chord_m": "chord", "cg_aft_of_apex_c": "cg", "cg_below_wing_m": "cg_z"}
         required = ("mass_kg", "area_m2", "span_m", "chord_m", "cg_aft_of_apex_c", "inertia_kg_m2")
         tables = ("inertia_kg_m2", "increments", "controls")
         if not isinstance(data, dict):
-            raise ValueError(f"{source}: expected a table of aircraft data, got {type(data).__name__}")  # noqa: TRY004 - the project's rule: ValueError naming the value (files give values, not types)
+            raise TypeError(f"{source}: expected a table of aircraft data, got {type(data).__name__}")
         known = tuple(top) + tables
         for key in data:
             if key not in known:
@@ -256,7 +250,7 @@ class Aircraft:
         kwargs = {attr: data[key] for key, attr in top.items() if key in data}
         given = data["inertia_kg_m2"]
         if not isinstance(given, dict):
-            raise ValueError(f"{source}: inertia_kg_m2 must be a table of Ixx, Iyy, Izz, Ixy, Ixz, Iyz")  # noqa: TRY004 - the project's rule: ValueError naming the value (files give values, not types)
+            raise TypeError(f"{source}: inertia_kg_m2 must be a table of Ixx, Iyy, Izz, Ixy, Ixz, Iyz")
         names = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
         for key in given:
             if key not in names:
@@ -272,11 +266,11 @@ class Aircraft:
             for key in ("increments", "controls"):
                 value = data.get(key, {})
                 if not isinstance(value, dict):
-                    raise ValueError(f"[{key}] must be a table")  # noqa: TRY004 - the project's rule: ValueError naming the value (files give values, not types)
+                    raise TypeError(f"[{key}] must be a table, got {value!r}")
                 kwargs[key] = value
             return cls(**kwargs)
-        except ValueError as exc:
-            raise ValueError(f"{source}: {exc}") from None
+        except (TypeError, ValueError) as exc:
+            raise type(exc)(f"{source}: {exc}") from None
 
     @classmethod
     def from_toml(cls, path) -> Aircraft:
@@ -393,15 +387,12 @@ def default_aircraft(aspect_ratio: float = 1.0, cg: float = DESIGN_CG) -> Aircra
     * Air: sea level, rho = 1.225 kg/m^3.  The model glides at about 3.9 m/s at sigma = 25 deg
       (separated tables); the wind-tunnel rigs run it at any speed (15 m/s in the benchmark).
     """
-    if isinstance(aspect_ratio, bool) or not isinstance(aspect_ratio, (int, float)) or \
-            not (math.isfinite(aspect_ratio) and 0.1 <= aspect_ratio <= 4.0):
-        raise ValueError(f"aspect_ratio must be a number in [0.1, 4] (a slender to a 45 deg delta), got {aspect_ratio!r}")
+    _checks.real("aspect_ratio", aspect_ratio, 0.1, 4.0, what=" (a slender to a 45 deg delta)")
     c = 1.0
     b = 0.5 * aspect_ratio * c
     k = 0.5 / b  # 1 for the paper's wing
-    if isinstance(cg, bool) or not isinstance(cg, (int, float)) or not (BALLAST_AT < cg < 2.0 / 3.0):
-        raise ValueError(f"cg must be a number in (1/3, 2/3), between the ballast and the plate's centroid (x / c), "
-                         f"got {cg!r}")
+    _checks.real("cg", cg, BALLAST_AT, 2.0 / 3.0, low_open=True, high_open=True,
+                 what=" (x / c, between the ballast and the plate's centroid)")
     plate = PLATE_MASS / k
     ballast = plate * (2.0 / 3.0 - cg) / (cg - BALLAST_AT)
     m = plate + ballast

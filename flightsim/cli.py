@@ -385,7 +385,7 @@ def main(argv=None) -> int:
         return exc.code if isinstance(exc.code, int) else BAD_INPUT
     try:
         return derivatives_command(args) if args.command == "derivatives" else trim_command(args)
-    except ValueError as exc:
+    except (TypeError, ValueError) as exc:  # bad input
         print(f"error: {exc}", file=sys.stderr)
         return BAD_INPUT
 

@@ -46,6 +46,8 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from vlm import _checks
+
 import aero
 from vlm import COEFFICIENTS
 from vlm.kinematics import alpha_beta
@@ -74,13 +76,6 @@ DEFAULT_MAX_TRAVEL = 40.0
 
 
 # ---------------------------------------------------------------------------- inputs
-def _real(name, value, hint=""):
-    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
-    if not (ok and math.isfinite(value)):
-        raise ValueError(f"{name} must be a finite number{hint}, got {value!r}")
-    return float(value)
-
-
 def flight_condition(sigma: float, beta: float = 0.0) -> tuple[float, float]:
     """``(psi, alpha)`` of the flight at resultant angle of attack ``sigma`` and sideslip
     ``beta`` (rad): sin beta = sin sigma sin psi, tan alpha = tan sigma cos psi, with
@@ -90,8 +85,8 @@ def flight_condition(sigma: float, beta: float = 0.0) -> tuple[float, float]:
     Raises ValueError for angles that look like degrees and for |beta| > |sigma|, which no
     roll angle reaches.
     """
-    sigma = _real("sigma", sigma, " (rad)")
-    beta = _real("beta", beta, " (rad)")
+    sigma = _checks.real("sigma", sigma, what=" (rad)")
+    beta = _checks.real("beta", beta, what=" (rad)")
     for name, v in (("sigma", sigma), ("beta", beta)):
         if not abs(v) < 0.5 * math.pi:
             raise ValueError(f"{name} must be in (-pi/2, pi/2) rad, got {v!r}; degrees given? use numpy.radians")
@@ -353,8 +348,8 @@ def derivatives_from_model(model_or_tables, sigma: float, beta: float = 0.0, *, 
     sigma, beta = float(sigma), float(beta)
     wing = model.tables.wing
     if aircraft is None:
-        ref = model.moment_reference if moment_reference is None else _real("moment_reference", moment_reference,
-                                                                             " (x/c aft of the apex)")
+        ref = model.moment_reference if moment_reference is None else _checks.real(
+            "moment_reference", moment_reference, what=" (x/c aft of the apex)")
         aircraft = Aircraft(name="wing alone", area=float(wing["area"]), span=float(wing["span"]),
                             chord=float(wing["root_chord"]), cg=ref)
         who = "wing alone"

@@ -13,6 +13,7 @@ import warnings
 import numpy as np
 
 import vlm
+from vlm import _checks
 from aero.build import RunDivergedError
 from aero.characteristic import UNSETTLED_WINDOW, RunRecord
 from aero.validation import gather
@@ -26,7 +27,6 @@ from .derivatives import (
     DEFAULT_STEADY_TOLERANCE,
     VARIABLES,
     StabilityDerivatives,
-    _real,
     flight_condition,
     velocity_from_alpha_beta,
 )
@@ -101,20 +101,19 @@ def derivatives_from_vlm(wing: vlm.Wing, sigma: float, beta: float = 0.0, *, sep
         A progress bar over the runs.
     """
     if not isinstance(wing, vlm.Wing):
-        raise ValueError(f"wing must be a vlm.Wing (vlm.delta_wing, ...), got {type(wing).__name__}")
+        raise TypeError(f"wing must be a vlm.Wing (vlm.delta_wing, ...), got {type(wing).__name__}")
     options = options or vlm.SolverOptions()
     if not isinstance(options, vlm.SolverOptions):
-        raise ValueError(f"options must be vlm.SolverOptions, got {type(options).__name__}")
-    for name, flag in (("separation", separation), ("progress", progress)):
-        if not isinstance(flag, (bool, np.bool_)):
-            raise ValueError(f"{name} must be True or False, got {flag!r}")
+        raise TypeError(f"options must be vlm.SolverOptions, got {type(options).__name__}")
+    _checks.flag("separation", separation)
+    _checks.flag("progress", progress)
     psi, alpha = flight_condition(sigma, beta)
     sigma, beta = float(sigma), float(beta)
-    speed = _real("speed", speed, " (m/s)")
-    angle_step = _real("angle_step", angle_step, " (rad)")
-    rate_step = _real("rate_step", rate_step, " (rate b/2V)")
-    steady_tolerance = _real("steady_tolerance", steady_tolerance)
-    max_travel = _real("max_travel", max_travel, " (chords)")
+    speed = _checks.real("speed", speed, what=" (m/s)")
+    angle_step = _checks.real("angle_step", angle_step, what=" (rad)")
+    rate_step = _checks.real("rate_step", rate_step, what=" (rate b/2V)")
+    steady_tolerance = _checks.real("steady_tolerance", steady_tolerance)
+    max_travel = _checks.real("max_travel", max_travel, what=" (chords)")
     for name, v, high in (("speed", speed, math.inf), ("angle_step", angle_step, math.radians(10.0)),
                           ("rate_step", rate_step, 0.3), ("steady_tolerance", steady_tolerance, 1.0),
                           ("max_travel", max_travel, math.inf)):

@@ -37,6 +37,7 @@ import casadi as ca
 import numpy as np
 
 import vlm
+from vlm import _checks
 from vlm.kinematics import body_rates, body_velocity
 
 from . import rigid_body
@@ -45,16 +46,9 @@ from .rigid_body import cross
 
 
 def _angle(name, value, limit=math.pi / 2):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"{name} must be a finite angle in radians, got {value!r}")
+    value = _checks.real(name, value, what=" (an angle in radians)")
     if abs(value) >= limit:
         raise ValueError(f"{name} = {value!r} must lie within +-{limit:.4g} rad (degrees given? use numpy.radians)")
-    return float(value)
-
-
-def _positive(name, value, unit):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be a positive number of {unit}, got {value!r}")
     return float(value)
 
 
@@ -126,8 +120,7 @@ class FreeFlight(Rig):
     def __init__(self, aircraft: Aircraft, gravity: float = rigid_body.STANDARD_GRAVITY, ground: float | None = 0.0):
         if not isinstance(aircraft, Aircraft):
             raise TypeError(f"aircraft must be a flightsim.Aircraft, got {type(aircraft).__name__}")
-        if isinstance(gravity, bool) or not isinstance(gravity, (int, float)) or not math.isfinite(gravity) or gravity < 0:
-            raise ValueError(f"gravity must be a number >= 0 m/s^2, got {gravity!r}")
+        gravity = _checks.real("gravity", gravity, 0.0, what=" of m/s^2")
         if ground is not None and not (isinstance(ground, (int, float)) and math.isfinite(ground)):
             raise ValueError(f"ground must be an altitude in m or None, got {ground!r}")
         self.aircraft = aircraft
@@ -231,7 +224,7 @@ class OneAxisRig(Rig):
         self.axis = axis
         self.sigma0 = _angle("sigma0", sigma0)
         self.psi0 = _angle("psi0", psi0, math.pi + 1e-12)
-        self.speed = self.reference_speed = _positive("speed", speed, "m/s")
+        self.speed = self.reference_speed = _checks.positive("speed", speed, " of m/s")
         self.pivot = aircraft.cg if pivot is None else float(pivot)
         if not math.isfinite(self.pivot):
             raise ValueError(f"pivot must be a finite x / c aft of the apex, got {pivot!r}")
@@ -241,10 +234,8 @@ class OneAxisRig(Rig):
         d = self.r_cg_to_pivot_b
         if inertia is None:
             inertia = float(self.n_b @ aircraft.inertia @ self.n_b + aircraft.mass * (d @ d - (d @ self.n_b) ** 2))
-        self.inertia = _positive("inertia", inertia, "kg m^2")
-        if isinstance(damping, bool) or not isinstance(damping, (int, float)) or not (math.isfinite(damping) and damping >= 0):
-            raise ValueError(f"damping must be a number >= 0 N m s/rad, got {damping!r}")
-        self.damping = float(damping)
+        self.inertia = _checks.positive("inertia", inertia, " of kg m^2")
+        self.damping = _checks.real("damping", damping, 0.0, what=" of N m s/rad")
         self.v0_b = body_velocity(self.speed, self.sigma0, self.psi0)
         self.state_names = ("phi_r", "p") if axis == "x" else ("theta_r", "q")
         self.state_units = ("rad", "rad/s")
@@ -312,7 +303,7 @@ class Forced(Rig):
             raise TypeError(f"motion must be a vlm.Motion (vlm.Steady, vlm.Coning, ...), got {type(motion).__name__}")
         self.aircraft = aircraft
         self.motion = motion
-        self.speed = self.reference_speed = _positive("speed", speed, "m/s")
+        self.speed = self.reference_speed = _checks.positive("speed", speed, " of m/s")
         self.point = None if point is None else float(point)
 
     def kinematics(self, t, moment_reference: float):

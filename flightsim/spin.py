@@ -16,6 +16,8 @@ import math
 import casadi as ca
 import numpy as np
 
+from vlm import _checks
+
 from .rigid_body import euler_quaternion_entries
 from .rigs import FreeFlight
 from .system import FlightSystem
@@ -26,7 +28,6 @@ from .trim import (
     _box_message,
     _check_system,
     _fail,
-    _finite,
     _inputs,
     _solve,
     trim_glide,
@@ -164,7 +165,7 @@ def trim_spin(system: FlightSystem, *, sigma: float, coning_rate: float | None =
     slowest spin) is returned; the message says when there is none.
     """
     _check_system(system, FreeFlight)
-    sigma = _finite("sigma", sigma, "rad")
+    sigma = _checks.real("sigma", sigma, what=" (rad)")
     names_in = system.input_names
     given = coning_rate is not None
     if pitch_input not in names_in:
@@ -175,22 +176,21 @@ def trim_spin(system: FlightSystem, *, sigma: float, coning_rate: float | None =
         raise ValueError("pitch_input and roll_input must be different inputs")
     if isinstance(direction, bool) or direction not in (1, -1):
         raise ValueError(f"direction must be 1 (right) or -1 (left), got {direction!r}")
-    lo_u, hi_u = (_finite("input_bounds[0]", input_bounds[0], "rad"), _finite("input_bounds[1]", input_bounds[1], "rad"))
+    lo_u, hi_u = (_checks.real("input_bounds[0]", input_bounds[0], what=" (rad)"), _checks.real("input_bounds[1]", input_bounds[1], what=" (rad)"))
     if not lo_u < hi_u:
         raise ValueError(f"input_bounds must be (low, high) with low < high, got {input_bounds!r}")
-    lo_r, hi_r = (_finite("rate_bounds[0]", rate_bounds[0], "rad/s"), _finite("rate_bounds[1]", rate_bounds[1], "rad/s"))
+    lo_r, hi_r = (_checks.real("rate_bounds[0]", rate_bounds[0], what=" (rad/s)"), _checks.real("rate_bounds[1]", rate_bounds[1], what=" (rad/s)"))
     if not 0 < lo_r < hi_r:
         raise ValueError(f"rate_bounds must be (low, high) with 0 < low < high, got {rate_bounds!r}")
-    if isinstance(n_scan, bool) or not isinstance(n_scan, int) or n_scan < 2:
-        raise ValueError(f"n_scan must be an integer >= 2, got {n_scan!r}")
+    _checks.integer("n_scan", n_scan, 2)
     if given:
-        coning_rate = _finite("coning_rate", coning_rate, "rad/s")
+        coning_rate = _checks.real("coning_rate", coning_rate, what=" (rad/s)")
     fixed = {} if inputs is None else dict(inputs)
     for k in fixed:
         if k == pitch_input or (given and k == roll_input):
             raise ValueError(f"input {k!r} is the trim's unknown: do not fix it")
     u_fixed = _inputs(system, fixed)
-    altitude = _finite("altitude", altitude, "m")
+    altitude = _checks.real("altitude", altitude, what=" (m)")
     box = system.aero.bounds
     rows = (3, 4, 5, 10, 11, 12)
     u_box = (lo_u, hi_u)

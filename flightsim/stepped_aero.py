@@ -13,10 +13,11 @@ import casadi as ca
 import numpy as np
 
 import vlm
+from vlm import _checks
 from vlm import COEFFICIENTS
 
 from ._casadi import Numeric
-from .aero_blocks import AeroBlock, AeroLoads, _check_vector, _coefficients_sym
+from .aero_blocks import AeroBlock, AeroLoads, _coefficients_sym
 from .aircraft import Aircraft, transfer_sym
 from .airdata import AIRDATA, eq1_inputs_sym
 
@@ -145,8 +146,8 @@ class SteppedAero(AeroBlock):
         A call at the time of the last step with the same motion returns that step's loads;
         with another motion it raises ValueError (the step cannot be re-run).
         """
-        v = _check_vector("v_cg_b", v_cg_b, "m/s")
-        w = _check_vector("omega_b", omega_b, "rad/s")
+        v = _checks.vector("v_cg_b", v_cg_b, 3, " (m/s, body axes)")
+        w = _checks.vector("omega_b", omega_b, 3, " (rad/s, body axes)")
         uu = self._controls(u)
         t = float(t)
         last = self._last
@@ -198,8 +199,7 @@ class CoupledVLMAero(SteppedAero):
                            ("chord", aircraft.chord, wing.root_chord)):
             if not math.isclose(a, w, rel_tol=1e-9):
                 raise ValueError(f"the aircraft's {name} {a:.6g} is not the wing's {w:.6g}")
-        if isinstance(speed, bool) or not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0):
-            raise ValueError(f"speed must be a positive number of m/s, got {speed!r}")
+        _checks.positive("speed", speed, " of m/s")
         self.wing = wing
         self.aircraft = aircraft
         self.separation = bool(separation)

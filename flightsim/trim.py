@@ -51,6 +51,8 @@ from types import MappingProxyType
 import casadi as ca
 import numpy as np
 
+from vlm import _checks
+
 from .aero_blocks import TableAero
 from .aircraft import centre_of_pressure
 from .rigs import FreeFlight, OneAxisRig
@@ -129,12 +131,6 @@ def _check_system(system, rig_type):
         raise TypeError(f"trim needs a table block (flightsim.TableAero), got {type(system.aero).__name__}")
     if not isinstance(system.rig, rig_type):
         raise TypeError(f"this trim needs a {rig_type.__name__} rig, got {type(system.rig).__name__}")
-
-
-def _finite(name, value, unit):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"{name} must be a finite number of {unit}, got {value!r}")
-    return float(value)
 
 
 def _fmt(name, value, unit):
@@ -232,7 +228,7 @@ def _inputs(system, inputs, free=None):
             raise ValueError(f"unknown input {k!r}: the system's inputs are {names}")
         if k == free:
             raise ValueError(f"input {k!r} is the trim's unknown: do not fix it")
-    return np.array([_finite(f"input {k}", inputs.get(k, 0.0), "rad") for k in names])
+    return np.array([_checks.real(f"input {k}", inputs.get(k, 0.0), what=" (rad)") for k in names])
 
 
 def trim_glide(system: FlightSystem, *, speed: float | None = None, sigma: float | None = None,
@@ -288,19 +284,19 @@ def trim_glide(system: FlightSystem, *, speed: float | None = None, sigma: float
     names_in = system.input_names
     if pitch_input is not None and pitch_input not in names_in:
         raise ValueError(f"pitch_input {pitch_input!r} is not an input of the system {names_in}")
-    lo_u, hi_u = (_finite("input_bounds[0]", input_bounds[0], "rad"), _finite("input_bounds[1]", input_bounds[1], "rad"))
+    lo_u, hi_u = (_checks.real("input_bounds[0]", input_bounds[0], what=" (rad)"), _checks.real("input_bounds[1]", input_bounds[1], what=" (rad)"))
     if not lo_u < hi_u:
         raise ValueError(f"input_bounds must be (low, high) with low < high, got {input_bounds!r}")
     u_fixed = _inputs(system, inputs, pitch_input)
-    altitude = _finite("altitude", altitude, "m")
+    altitude = _checks.real("altitude", altitude, what=" (m)")
     box = system.aero.bounds
     rows = tuple(range(3, 13))
     ac = system.aircraft
     cn = system.aero.model.casadi_function()
     if sigma is not None:
-        sigma = _finite("sigma", sigma, "rad")
+        sigma = _checks.real("sigma", sigma, what=" (rad)")
     if speed is not None:
-        speed = _finite("speed", speed, "m/s")
+        speed = _checks.real("speed", speed, what=" (m/s)")
         if speed <= 0:
             raise ValueError(f"speed must be > 0 m/s, got {speed!r}")
 
@@ -407,7 +403,7 @@ def trim_rig(system: FlightSystem, guess: float = 0.0, *, inputs: dict | None = 
     A sting angle outside the tables' sigma range is refused with a message naming it.
     """
     _check_system(system, OneAxisRig)
-    guess = _finite("guess", guess, "rad")
+    guess = _checks.real("guess", guess, what=" (rad)")
     u_fixed = _inputs(system, inputs)
     rig = system.rig
     box = system.aero.bounds
@@ -454,8 +450,7 @@ def rig_equilibria(system: FlightSystem, n_guesses: int = 9, *, inputs: dict | N
         Wing rock: an unstable equilibrium at 0 between a stable pair (or none inside the box).
     """
     _check_system(system, OneAxisRig)
-    if isinstance(n_guesses, bool) or not isinstance(n_guesses, int) or n_guesses < 1:
-        raise ValueError(f"n_guesses must be an integer >= 1, got {n_guesses!r}")
+    _checks.integer("n_guesses", n_guesses, 1)
     rig, box = system.rig, system.aero.bounds
     if rig.axis == "x":
         lo, hi = box["psi"][0] - rig.psi0, box["psi"][1] - rig.psi0

@@ -177,7 +177,7 @@ def test_bad_input_names_the_value():
         fs.derivatives_from_vlm(wing, DEG(5.0), angle_step=-0.01)
     with pytest.raises(ValueError, match="max_travel"):
         fs.derivatives_from_vlm(wing, DEG(5.0), max_travel=2.0)
-    with pytest.raises(ValueError, match="wing must be a vlm.Wing"):
+    with pytest.raises(TypeError, match="wing must be a vlm.Wing"):
         fs.derivatives_from_vlm("delta", DEG(5.0))
     with pytest.raises(ValueError, match="scaling"):
         fs.StabilityDerivatives("vlm", 0.0, 0.0, 0.0, 0.0, 0.5, 0.25, 0.5, 1.0, dict.fromkeys(vlm.COEFFICIENTS, 0.0),
@@ -212,16 +212,16 @@ def test_table_rate_columns_are_the_eq1_terms(small_tables, at_six_degrees):
 
 
 def test_routes_agree_where_both_are_quasi_steady(small_tables, at_six_degrees):
-    """Same lattice (4 rows, attached), sigma 6 deg, beta 0.  Coning is steady in body axes,
-    so the tables' coning term and the VLM's stability-axis roll derivative are the same
-    quantity: they differ only by the rate steps (the tables' 0.05 one-sided, exact by parity
-    at psi = 0, against 0.005 central), asserted within 2e-3.  The static columns differ by
-    the interpolation against the central difference: CL_alpha within 1 %, Cl_beta within 2 %.
-    At small sigma the roll oscillation's term approaches the quasi-steady roll damping (they
-    differ by sin(sigma) Cl_beta_dot and the oscillation's frequency): within 4 % at 6 deg.
-    The pitch term is not quasi-steady (C_q + C_alpha_dot): angle_rate_derivatives returns the
-    difference, which must not vanish.  Each tolerance is about four times the measured
-    difference (docs/flightsim.md, "15. Stability derivatives")."""
+    """Same lattice (4 rows, attached), sigma 6 deg, beta 0.  Coning is steady in body axes, so the
+    tables' coning term and the VLM's stability-axis roll derivative are the same quantity: they
+    differ only by the rate steps (the tables' 0.05 one-sided, exact by parity at psi = 0,
+    against 0.005 central), asserted within 2e-3.  The static columns differ by the
+    interpolation against the central difference: CL_alpha within 1 %, Cl_beta within 2 %. At
+    small sigma the roll oscillation's term approaches the quasi-steady roll damping (they
+    differ by sin(sigma) Cl_beta_dot and the oscillation's frequency): within 4 % at 6 deg. The
+    pitch term is not quasi-steady (C_q + C_alpha_dot): angle_rate_derivatives returns the
+    difference, which must not vanish.  Each tolerance leaves a margin of a few times the
+    difference this case gives (docs/flightsim.md, "15. Stability derivatives")."""
     dv, dt = at_six_degrees
     for k in ("CY", "Cl", "Cn"):
         assert dt.derivative(k, "p") == pytest.approx(dv.derivative(k, "p"), rel=2e-3), k

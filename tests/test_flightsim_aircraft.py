@@ -60,7 +60,7 @@ def test_default_aircraft_ballasted_for_another_centre_of_mass():
     assert ac.inertia[1, 1] == pytest.approx(0.2 / 18 + 0.2 * (2 / 3 - 0.6) ** 2 + 0.05 * (0.6 - 1 / 3) ** 2)
     assert ac.controls["delta_e"]["Cm"] == pytest.approx(-0.30 * (0.94 - 0.60))
     for bad in (0.3, 2 / 3, "0.6", True):
-        with pytest.raises(ValueError, match="cg must be"):
+        with pytest.raises(ValueError if isinstance(bad, float) else TypeError, match="cg must be"):
             default_aircraft(cg=bad)
 
 
@@ -83,7 +83,7 @@ def test_default_aircraft_of_another_aspect_ratio_scales_as_documented():
     assert ac.area / ac.chord**2 == pytest.approx(wing.area / wing.root_chord**2)
     assert default_aircraft(1.0).same_as(base)
     for bad in (0.0, -1.0, float("nan"), 10.0, True):
-        with pytest.raises(ValueError, match="aspect_ratio"):
+        with pytest.raises(TypeError if bad is True else ValueError, match="aspect_ratio"):
             default_aircraft(bad)
 
 
@@ -98,13 +98,13 @@ def test_example_file_is_the_default_aircraft_and_toml_round_trips(tmp_path):
 
 
 @pytest.mark.parametrize("changes, match", [
-    ({"mass": -0.25}, "mass must be > 0 kg"),
-    ({"mass": float("nan")}, "mass must be finite"),
+    ({"mass": -0.25}, r"mass must be a finite number in \(0, inf\) \(kg\)"),
+    ({"mass": float("nan")}, "mass must be a finite number"),
     ({"inertia": np.diag([1.0, 1.0, -1.0])}, "not positive definite"),
     ({"inertia": np.diag([1.0, 1.0, 3.0])}, "triangle inequality"),
     ({"inertia": [[1.0, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.5]]}, "symmetric"),
     ({"inertia": np.eye(2)}, "3 x 3"),
-    ({"span": 0.0}, "span must be > 0 m"),
+    ({"span": 0.0}, r"span must be a finite number in \(0, inf\) \(m\)"),
     ({"density": -1.0}, "density"),
     ({"increments": {"Cn_betta": 0.1}}, r"unknown increment 'Cn_betta' \(did you mean 'Cn_beta'\?\)"),
     ({"increments": {"CD0": -0.01}}, "CD0"),
@@ -116,23 +116,23 @@ def test_non_physical_or_unknown_data_is_refused(changes, match):
         default_aircraft().replace(**changes)
 
 
-@pytest.mark.parametrize("edit, match", [
-    (lambda d: d.update(mas_kg=1.0), r"unknown key 'mas_kg' \(did you mean 'mass_kg'\?\)"),
-    (lambda d: d.pop("mass_kg"), r"missing required key\(s\) \['mass_kg'\]"),
-    (lambda d: d.update(mass_kg="heavy"), "mass must be a number"),
-    (lambda d: d["inertia_kg_m2"].update(Ixz_kg=0.0), "unknown inertia component 'Ixz_kg'"),
-    (lambda d: d["inertia_kg_m2"].pop("Iyy"), r"inertia_kg_m2 needs \['Iyy'\]"),
-    (lambda d: d["inertia_kg_m2"].update(Izz=1.0), "triangle inequality"),
-    (lambda d: d.update(increments=3), r"\[increments\] must be a table"),
+@pytest.mark.parametrize("edit, error, match", [
+    (lambda d: d.update(mas_kg=1.0), ValueError, r"unknown key 'mas_kg' \(did you mean 'mass_kg'\?\)"),
+    (lambda d: d.pop("mass_kg"), ValueError, r"missing required key\(s\) \['mass_kg'\]"),
+    (lambda d: d.update(mass_kg="heavy"), TypeError, "mass must be a finite number"),
+    (lambda d: d["inertia_kg_m2"].update(Ixz_kg=0.0), ValueError, "unknown inertia component 'Ixz_kg'"),
+    (lambda d: d["inertia_kg_m2"].pop("Iyy"), ValueError, r"inertia_kg_m2 needs \['Iyy'\]"),
+    (lambda d: d["inertia_kg_m2"].update(Izz=1.0), ValueError, "triangle inequality"),
+    (lambda d: d.update(increments=3), TypeError, r"\[increments\] must be a table"),
 ])
-def test_toml_errors_name_the_key_and_the_file(tmp_path, edit, match):
+def test_toml_errors_name_the_key_and_the_file(tmp_path, edit, error, match):
     import tomllib
 
     data = tomllib.loads(default_aircraft().to_toml())
     edit(data)
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(error, match=match):
         fs.Aircraft.from_dict(data, source="model.toml")
-    with pytest.raises(ValueError, match="model.toml"):
+    with pytest.raises(error, match="model.toml"):
         fs.Aircraft.from_dict(data, source="model.toml")
 
 

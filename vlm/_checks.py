@@ -23,7 +23,7 @@ def _is_real(value) -> bool:
 def _interval(low, high, low_open, high_open) -> str:
     lo = "-inf" if low is None else f"{low:.6g}"
     hi = "inf" if high is None else f"{high:.6g}"
-    return ("(" if low_open else "[") + f"{lo}, {hi}" + (")" if high_open else "]")
+    return ("(" if low_open or low is None else "[") + f"{lo}, {hi}" + (")" if high_open or high is None else "]")
 
 
 def real(name: str, value, low=None, high=None, *, low_open: bool = False, high_open: bool = False,

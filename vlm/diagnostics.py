@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 
+from . import _checks
 from .wake import circulation_centroids, ring_areas, streamwise_crossings
 
 
@@ -78,8 +79,7 @@ class SolverDiagnostics:
         """
         if bins is None:
             bins = max(1, round(self.wing.root_chord / self.wing.row_chord))
-        if isinstance(bins, bool) or not isinstance(bins, int) or not 1 <= bins <= 10_000:
-            raise ValueError(f"bins must be an integer in [1, 10000], got {bins!r}")
+        _checks.integer("bins", bins, 1, 10_000)
         if self.step_count == 0:
             raise ValueError("spanwise_loading needs at least one step")
         f_seg, f_ring, q_area = self._last_normal_forces
