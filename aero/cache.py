@@ -17,7 +17,6 @@ import dataclasses
 import hashlib
 import json
 import os
-import tempfile
 import zipfile
 import zlib
 from pathlib import Path
@@ -27,6 +26,7 @@ import numpy as np
 import vlm
 from vlm import COEFFICIENTS
 
+from ._files import write_npz_atomic
 from .characteristic import CharacteristicRun, RunRecord
 from .tables import code_version, vlm_source_hash
 
@@ -121,17 +121,7 @@ def store_record(cache_dir, key: str, record: RunRecord) -> Path:
     arrays = dict(payload, magic=np.array(_CACHE_MAGIC), schema=np.array(CACHE_SCHEMA), key=np.array(key),
                   checksum=np.array(_checksum(key, payload)))
     path = _entry_path(cache_dir, key)
-    fd, tmp = tempfile.mkstemp(dir=cache_dir, prefix=".tmp-run-", suffix=".npz")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **arrays)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    write_npz_atomic(path, arrays, prefix=".tmp-run-")
     return path
 
 

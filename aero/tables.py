@@ -32,7 +32,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import tempfile
 import warnings
 import zipfile
 from dataclasses import dataclass, field
@@ -42,8 +41,9 @@ from pathlib import Path
 import numpy as np
 
 import vlm
-from vlm import _checks
-from vlm import COEFFICIENTS, Wing
+from vlm import COEFFICIENTS, Wing, _checks
+
+from ._files import write_npz_atomic
 
 SCHEMA = "hialpha.tobak-schiff-tables"
 SCHEMA_VERSION = 1
@@ -275,17 +275,7 @@ class Tables:
         header = json.loads(json.dumps(self.header(), sort_keys=True))  # digests of what load will read
         header["checksum"] = _seal(header, arrays)
         arrays["header"] = np.array(json.dumps(header, sort_keys=True))
-        folder = os.path.dirname(os.path.abspath(path))
-        os.makedirs(folder, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tables-", suffix=".npz")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                np.savez(fh, **arrays)
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        write_npz_atomic(path, arrays, prefix=".tables-")
 
     @classmethod
     def load(cls, path) -> Tables:
