@@ -120,13 +120,12 @@ def test_bad_input_raises_naming_the_value(change, error, match):
 
 # ---------------------------------------------------------------------------- attached physics
 def test_attached_static_normal_force_slope(attached):
-    """Attached flow is linear at 4-8 deg: CN / (sin s cos s) is the lift-curve slope of the
-    AR 1 delta, which on a coarse lattice approaches lifting-surface theory (1.293 /rad) from
-    below (tests/test_vlm_reference.py: 1.180 on 5 rows, so somewhat less on 4); it must lie
-    in (1.05, 1.293) and change by < 1 % from 4 to 8 deg, so the table's finite-difference
-    dCN/dsigma is that slope times the secant of sin s cos s over 4-8 deg (to 1 %).  The pitch
-    oscillation's in-phase slope (Eq. 5) at k = 0.2 lags the static one by a few per cent
-    (measured 4.5 %): within 8 %."""
+    """Attached flow is linear at 4-8 deg: CN / (sin s cos s) is the lift-curve slope of the AR 1
+    delta, which on a coarse lattice approaches lifting-surface theory (1.293 /rad) from below
+    (tests/test_vlm_reference.py: 1.180 on 5 rows, so somewhat less on 4); it must lie in (1.05,
+    1.293) and change by < 1 % from 4 to 8 deg, so the table's finite-difference dCN/dsigma is
+    that slope times the secant of sin s cos s over 4-8 deg (to 1 %).  The pitch oscillation's
+    in-phase slope (Eq. 5) at k = 0.2 lags the static one by a few per cent: within 8 %."""
     cn = attached.static["CN"][:, 1]
     kp = cn / (np.sin(ATT_SIGMA) * np.cos(ATT_SIGMA))
     assert np.all((1.05 < kp) & (kp < 1.293)) and abs(kp[1] - kp[0]) < 0.01 * kp[0]
@@ -144,7 +143,7 @@ def test_attached_parities_hold_on_a_symmetric_grid(attached):
     died out (attached: periodic to ~1e-6 after 5 chords, tested below): 1e-6 of the term's
     scale.  phi_dot comes from a one-sided difference at one positive rate, whose mirror is a
     negative rate: it differs by the curvature term C'' rate / 2, the same at +-psi as at
-    psi = 0 (where it is the whole residual); measured 1e-3 to 4e-3 at rate 0.05: < 1e-2."""
+    psi = 0 (where it is the whole residual); of order 1e-3 at rate 0.05: < 1e-2."""
     for t in aero.TERMS:
         for k in vlm.COEFFICIENTS:
             a, p = attached.term(t)[k], aero.PARITY[t][k]
@@ -174,8 +173,8 @@ def test_attached_odd_terms_vanish_at_zero_roll(attached):
 
 def test_attached_oscillations_agree_with_the_steady_runs_and_converge(attached):
     """The oscillation mean (Eq. 4) is the steady value up to amplitude^2 / 4 d2C/dsigma2 and
-    the start-up residue: < 2e-4 (measured 1.1e-4 for CX, whose curvature is largest).
-    Cycle to cycle, the rate terms change by < 1e-5 (measured 7e-7) after the default
+    the start-up residue: < 2e-4 (CX, whose curvature is largest, comes nearest).
+    Cycle to cycle, the rate terms change by < 1e-5 after the default
     attached transient (wake length + 1 chord), and every steady run meets its test."""
     d = attached.diagnostics
     for m in ("pitch", "roll"):

@@ -256,8 +256,7 @@ def test_exported_aircraft_flies_in_jsbsim_as_flightsim_table_mode(tmp_path):
       bilinear tables on both sides (``interpolation="linear"``): equal to 1e-6 at the start;
     * mass and inertia: written in slug and slug ft^2 with the exact factors (read back to
       1e-12 in ``test_mass_inertia_and_lengths_read_back_exactly``; JSBSim's own KG*M2 factor
-      made them 9e-5 small).  So the angular accelerations at the start agree to 1e-6
-      (measured 4e-8);
+      made them 9e-5 small).  So the angular accelerations at the start agree to 1e-6;
     * the earth: JSBSim's WGS84 gravity and rotating earth move v_dot at the same state by
       (-4.5e-6, 5.1e-4, -3.9e-3) m/s^2 (measured at the start; normal gravity at 45 deg and
       1.1 km is 3.9e-3 below g0, Coriolis 2 Omega V ~ 1e-3): at most 0.02 m/s after 5 s if

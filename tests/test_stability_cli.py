@@ -1,16 +1,15 @@
 """The stability scenario (scenarios.stability) and the trim command line (flightsim.cli).
 
 Checks that can fail: the scenario writes its CSV, JSON and figures, reports a failed trim
-(sigma outside the tables) with its message and no modes, and the modes it lists at one
-sigma are those of flightsim.linearize there (same eigenvalues); ``python -m flightsim trim``
-prints the equilibrium and the modes, its ``--json`` parses and agrees with linearize; bad
-input exits 2 with a message; an impossible trim (the free-to-pitch rig of the default
-aircraft has no equilibrium; sigma outside the tables) exits 1 with the trim's message.
-The wing-rock onset on the free-to-roll rig (issue 5): where the linear roll oscillation
-crosses into instability as sigma varies agrees with where the nonlinear simulation starts to
-grow (on tables edited to have a crossing: the attached ones have none); the sting's roll psi0
-only offsets the rig angle.  Attached-flow tables of the 3-row lattice on sigma 15..35 deg (built once, ~2 s).
-"""
+(sigma outside the tables) with its message and no modes, and the modes it lists at one sigma
+are those of flightsim.linearize there (same eigenvalues); ``python -m flightsim trim`` prints
+the equilibrium and the modes, its ``--json`` parses and agrees with linearize; bad input exits
+2 with a message; an impossible trim (the free-to-pitch rig of the default aircraft has no
+equilibrium; sigma outside the tables) exits 1 with the trim's message. The wing-rock onset on
+the free-to-roll rig (issue 5): where the linear roll oscillation crosses into instability as
+sigma varies agrees with where the nonlinear simulation starts to grow (on tables edited to have
+a crossing: the attached ones have none); the sting's roll psi0 only offsets the rig angle.
+Attached-flow tables of the 3-row lattice on sigma 15..35 deg (built once, ~2 s)."""
 
 from __future__ import annotations
 
@@ -112,9 +111,9 @@ def test_scenario_modes_match_linearize(scenario, tables_file, config, rig):
 
 def test_scenario_checks_each_rig_oscillation_nonlinearly(scenario):
     """The attached tables damp the rig's roll at every sigma (Re lambda -4.3 .. -4.1 1/s over
-    15..35 deg): no onset, and each nonlinear release from 0.5 deg decays at the linear
-    rate (measured within 2e-5 1/s; tolerance 1e-3 1/s, against the cubic terms of Cl(psi)
-    at 0.5 deg and the envelope fit over 8 periods)."""
+    15..35 deg): no onset, and each nonlinear release from 0.5 deg decays at the linear rate
+    (tolerance 1e-3 1/s, for the cubic terms of Cl(psi) at 0.5 deg and the envelope fit over 8
+    periods)."""
     _, out = scenario
     summary = json.loads((out / "stability.json").read_text())
     level = summary["wings_level_rig"]
@@ -138,14 +137,13 @@ def _edited_roll_damping(tables):
 
 
 def test_wing_rock_onset_linear_agrees_with_nonlinear(tables_file):
-    """Where the linear roll oscillation of the free-to-roll rig (wings level, 15 m/s) crosses
-    into instability as sigma varies, the nonlinear simulation released 0.5 deg off the
-    equilibrium starts to grow (issue 5).  Tables edited to have a crossing
-    (:func:`_edited_roll_damping`).  Both onsets by Brent's method to 1e-6 deg: measured
-    23.19254 (linear) and 23.19263 deg (nonlinear), 9e-5 deg apart; tolerance 0.01 deg, what
-    an envelope growth rate error of ~2e-3 1/s costs at the slope d(Re lambda)/d sigma =
-    0.53 1/s per deg.  The scenario's own estimate, interpolated on a 1 deg grid, lies within
-    0.01 deg of both (Re lambda is nearly linear in sigma here)."""
+    """Where the linear roll oscillation of the free-to-roll rig (wings level, 15 m/s) crosses into
+    instability as sigma varies, the nonlinear simulation released 0.5 deg off the equilibrium
+    starts to grow (issue 5).  Tables edited to have a crossing (:func:`_edited_roll_damping`).
+    Both onsets by Brent's method to 1e-6 deg; tolerance 0.01 deg, what an envelope growth rate
+    error of ~2e-3 1/s costs at the slope d(Re lambda)/d sigma = 0.53 1/s per deg.  The
+    scenario's own estimate, interpolated on a 1 deg grid, lies within 0.01 deg of both (Re
+    lambda is nearly linear in sigma here)."""
     from scipy.optimize import brentq
 
     tables = _edited_roll_damping(aero.Tables.load(tables_file))

@@ -211,12 +211,11 @@ def test_rig_outside_table_fails(tables, aircraft):
 def test_linear_response_matches_nonlinear_roll(tables, aircraft):
     """Free-to-roll at 25 deg, released from phi_r = 0.5 deg: roll-angle histories over 5 periods.
 
-    Cl is odd in psi, so the first term the linear model drops is cubic and the error grows
-    as the square of the release angle (measured: 4e-5 of it at 0.5 deg, 6e-4 at 2 deg, a
-    factor 16).  The tolerance, 1e-3 of the release angle, leaves a factor 25 for the
+    Cl is odd in psi, so the first term the linear model drops is cubic and the error grows as
+    the square of the release angle (quadrupling the release angle multiplies the relative error
+    by about 16).  The tolerance, 1e-3 of the release angle, leaves a factor 25 for the
     integrator (rtol 1e-9) and table changes, and is 60 times below the amplitude left after
-    four periods, so a wrong damping or frequency fails it.
-    """
+    four periods, so a wrong damping or frequency fails it."""
     system = roll_system(tables, aircraft, 25.0)
     lin = linearize(system, trim_rig(system))
     mode = lin.mode("roll oscillation")

@@ -1,11 +1,10 @@
 """aero.validation and the scenarios built on it: the model against direct VLM runs.
 
 Reduced settings: attached flow on a 3-row (12-panel) lattice, where the VLM is linear in the
-motion and validated (tests/test_vlm_reference.py), so Eq. (1) should hold up to the
-frequency dependence of the rate terms (O(k^2); docs/tables.md measures the CN pitch damping
-3.27 / 3.29 at k = 0.1 / 0.2) and the spline interpolation between 5 deg grid points.
-The last test runs the paper's own case (separated flow, 30 panels).
-"""
+motion and validated (tests/test_vlm_reference.py), so Eq. (1) should hold up to the frequency
+dependence of the rate terms (O(k^2); the CN pitch damping barely moves between k = 0.1 and 0.2,
+docs/tables.md) and the spline interpolation between 5 deg grid points. The last test runs the
+paper's own case (separated flow, 30 panels)."""
 
 import json
 
@@ -48,8 +47,8 @@ def test_paper_cases_follow_the_paper():
 def test_model_reproduces_direct_runs_of_slow_motions(model, name):
     """The model's RMS error after the transient, relative to the RMS of the direct history's
     oscillating part, stays below 8 % (CN), 12 % (Cm) and 20 % (Cl) for the slow frequency set
-    (measured 1-3 %, 5-6 %, 0.2-9 %); and the rate terms matter: the static term alone misses
-    the coning and oscillation response by much more."""
+    (a margin over what this lattice gives); and the rate terms matter: the static term alone
+    misses the coning and oscillation response by much more."""
     case = next(c for c in aero.paper_cases(WING, travel=14.0, transient=5.0) if c.name == name)
     comp = aero.compare(model, WING, case, separation=False)
     rel = breakdown.relative_errors(comp)
@@ -188,10 +187,10 @@ def test_breakdown_scenario_end_to_end(tmp_path, monkeypatch):
 def test_separated_model_reproduces_the_papers_complex_motions():
     """The paper's validation itself, at its own resolution (30 panels, U dt = c/5, the default
     step; leading-edge separation): after the 5-chord start-up transient the model follows the
-    direct runs of the slow set of Figs. 9, 11 and 13 to an RMS CN error below 0.04 and Cm below 0.008
-    (measured 0.009 / 0.036 / 0.026 and 0.0007 / 0.0062 / 0.0067, against CN of 2-3 in these
-    motions and spreads of 0.55-0.57 in CN, 0.033-0.045 in Cm), as Katz & Schiff found
-    ("reasonable agreement" once the initial transient is excluded)."""
+    direct runs of the slow set of Figs. 9, 11 and 13 to an RMS CN error below 0.04 and Cm below
+    0.008 (against CN of 2-3 in these motions and spreads of about 0.5 in CN and 0.04 in Cm; the
+    validation's figures are in docs/results.md), as Katz & Schiff found ("reasonable agreement"
+    once the initial transient is excluded)."""
     wing = vlm.delta_wing(rows=vlm.PAPER_ROWS)
     tables = aero.build_tables(wing, np.radians([20.0, 25.0, 30.0]), np.radians([0.0, 5.0, 10.0]),
                                workers=2, progress=False)

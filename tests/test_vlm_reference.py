@@ -98,14 +98,12 @@ def wagner_jones(s):
 def test_impulsive_start_converges_to_wagner_with_chordwise_resolution():
     """AR 80 rectangular wing (2-D limit), alpha 5 deg, U dt = c/16: CL(t)/CL(steady) -> Phi(s).
 
-    Wagner's function (Jones' approximation) at s = 2 U t / c = 1, 2: 0.594, 0.666.  The
-    early lift deficiency is a chordwise-resolution effect (the lattice's trailing edge sits a
-    quarter row chord aft of the real one): measured 0.732 / 0.762 on 4 rows and 0.669 / 0.720
-    on 8 rows, converging at first order, and the first-order Richardson extrapolation from 4
-    and 8 rows gives 0.607 / 0.678.  Test: the 8-row error is smaller than the
-    4-row error at both s, and the extrapolation lies within 0.03 of Wagner's function.  With
-    ``kutta="implicit"`` the extrapolation is 0.693 / 0.740: that is why lagged is the default.
-    """
+    Wagner's function (Jones' approximation) at s = 2 U t / c = 1, 2: 0.594, 0.666.  The early
+    lift deficiency is a chordwise-resolution effect (the lattice's trailing edge sits a quarter
+    row chord aft of the real one), converging at first order in the row chord.  Test: the 8-row
+    error is smaller than the 4-row error at both s, and the extrapolation lies within 0.03 of
+    Wagner's function.  With ``kutta="implicit"`` the extrapolation misses Wagner's function:
+    that is why lagged is the default."""
     a = np.radians(5.0)
     ratios = {}
     for rows in (4, 8):
@@ -286,8 +284,7 @@ def test_time_step_convergence_attached():
     """Steady attached CN converges as the time step shrinks at a fixed lattice.
 
     AR 1 delta, 5 rows, 10 deg; U dt / c = 0.2 (the row chord), 0.1, 0.05.  The successive
-    differences must shrink, and the last be below 1 % (measured: 1.8 %, then smaller).
-    """
+    differences must shrink, and the last be below 1 %."""
     a = np.radians(10.0)
     w = vlm.delta_wing(rows=5)
     cn = [vlm.simulate(w, vlm.Steady(a), travel=None, separation=False,
@@ -314,13 +311,11 @@ def _loads_and_impulse_cn(separation, sigma_deg, steps, wake_length=50.0):
 
 @pytest.mark.parametrize("wake_length", [50.0, 2.0])
 def test_attached_loads_agree_with_the_rate_of_change_of_vortex_impulse(wake_length):
-    """Momentum check: force = -rho dI/dt for a body in pure translation (Saffman, Vortex
-    Dynamics, 1992, sec. 3.2), I the impulse of all bound and free rings.  Independent of the
-    Kutta-Joukowski + dGamma/dt pressure loads.  AR 1 delta, 5 rows, 10 deg, attached: measured
-    CN 0.2024 (loads) against 0.2023 (impulse), largest difference 0.7 % (0.75 %) of CN over steps
-    10-28 with the wake kept (50 chords) or dropped after 2 chords from step 10 on (the
-    dropped rings' impulse is kept; without it the impulse rate falls to 0).  Tolerance 3 %.
-    """
+    """Momentum check: force = -rho dI/dt for a body in pure translation (Saffman, Vortex Dynamics,
+    1992, sec. 3.2), I the impulse of all bound and free rings.  Independent of the
+    Kutta-Joukowski + dGamma/dt pressure loads.  AR 1 delta, 5 rows, 10 deg, attached, over
+    steps 10-28, with the wake kept (50 chords) or dropped after 2 chords from step 10 on (the
+    dropped rings' impulse is kept; without it the impulse rate falls to 0).  Tolerance 3 %."""
     cn, cn_impulse = _loads_and_impulse_cn(False, 10.0, 30, wake_length)
     assert np.all(abs(cn_impulse[10:-1] - cn[10:-1]) < 0.03 * cn[-1])
 
@@ -363,13 +358,12 @@ def test_crossflow_cut_leaves_the_edge_and_rolls_up_over_the_wing():
 
 
 def test_spanwise_loading_sums_to_cn_and_is_elliptic_in_attached_flow():
-    """UnsteadyVLM.spanwise_loading, AR 1 delta, 10 rows, 6 chords.  Its mean over the span is
-    CN (to round-off) and it is mirror symmetric in symmetric flight.  Attached at 5 deg it
-    follows slender-wing theory's elliptic loading (R. T. Jones, NACA Report 835, 1946:
-    c_n c proportional to sqrt(1 - eta^2), averaged over each strip) within 7 % on the
-    inner eight strips (measured 1.6-5.3 %; the tip strips hold the edge triangles).  Separated
-    at 20 deg (the vortex lift) it lies above the attached loading at that incidence over the
-    inner 60 % of the span."""
+    """UnsteadyVLM.spanwise_loading, AR 1 delta, 10 rows, 6 chords.  Its mean over the span is CN
+    (to round-off) and it is mirror symmetric in symmetric flight.  Attached at 5 deg it follows
+    slender-wing theory's elliptic loading (R. T. Jones, NACA Report 835, 1946: c_n c
+    proportional to sqrt(1 - eta^2), averaged over each strip) within 7 % on the inner eight
+    strips (the tip strips hold the edge triangles).  Separated at 20 deg (the vortex lift) it
+    lies above the attached loading at that incidence over the inner 60 % of the span."""
     w = vlm.delta_wing(rows=10)
     loads = {}
     for sep, deg in ((False, 5.0), (False, 20.0), (True, 20.0)):
@@ -485,8 +479,7 @@ def test_low_aspect_ratio_lift_slope_converges_to_helmbold(make, coarse, fine):
 
 def test_cropped_delta_separates_from_leading_and_side_edges():
     """With separation the cropped delta sheds from its leading and side edges, settles, and
-    carries more normal force than attached flow (20 deg, taper 0.4, 5 rows: measured 0.43
-    against 0.26)."""
+    carries more normal force than attached flow (20 deg, taper 0.4, 5 rows)."""
     w = vlm.cropped_delta_wing(taper=0.4, rows=5)
     a = np.radians(20.0)
     sep = vlm.simulate(w, vlm.Steady(a))
@@ -575,7 +568,7 @@ def test_young_vorticity_core_hardly_moves_the_loads():
 
 @pytest.mark.xfail(strict=True, reason=(
     "the leading-edge launch length (one step's travel) is a numerical length of its own: at a fixed core "
-    "on 5 rows halving the step raises CN by about 6 % (docs/method.md, 'Time step and vortex core')"))
+    "on 5 rows halving the step raises CN by more than the 2 % asked (docs/method.md, 'Time step and vortex core')"))
 def test_separated_loads_are_converged_in_the_step_at_a_fixed_core():
     """Time-step convergence with leading-edge separation: on the paper's lattice at 20 deg,
     halving the step with the core radius held at 0.1 c (the default's, 0.5 U dt at U dt =
