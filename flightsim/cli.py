@@ -38,68 +38,22 @@ from pathlib import Path
 
 import numpy as np
 
+from .arguments import (
+    DEFAULT_TABLE_PSI_DEG,
+    DEFAULT_TABLE_SIGMA_DEG,
+    add_table_arguments,
+    build_tables_from_args,
+    load_aircraft,
+    tables_from_options,
+)
+from .records import MODE_COLUMNS, format_modes, is_flight_mode, mode_record, trim_variables_record
+
 #: Exit status: trim found, trim failed, bad input.
 OK, TRIM_FAILED, BAD_INPUT = 0, 1, 2
 #: Rigs of ``trim --rig``.
 RIGS = ("free-flight", "free-to-roll", "free-to-pitch")
 #: Sources of ``derivatives --source``.
 DERIVATIVE_SOURCES = ("vlm", "tables")
-#: Default table grid of a build, deg (the stability scenario's).
-DEFAULT_TABLE_SIGMA_DEG = (15.0, 20.0, 25.0, 30.0, 35.0)
-DEFAULT_TABLE_PSI_DEG = (0.0, 5.0, 10.0)
-#: Columns of the mode table, ``(key, header with unit)``.
-MODE_COLUMNS = (("name", "mode"), ("eigenvalue_real_1_s", "Re lambda [1/s]"), ("eigenvalue_imag_1_s", "Im lambda [1/s]"),
-                ("damping_ratio", "damping [-]"), ("natural_frequency_rad_s", "omega_n [rad/s]"),
-                ("period_s", "period [s]"), ("time_to_half_s", "t_half [s]"), ("time_to_double_s", "t_double [s]"))
-
-
-def finite_or_none(v):
-    """``float(v)``, or None for inf / NaN (strict JSON)."""
-    v = float(v)
-    return v if math.isfinite(v) else None
-
-
-def mode_record(mode) -> dict:
-    """One :class:`flightsim.Mode` as a flat dict (keys of :data:`MODE_COLUMNS`; inf, nan as None)."""
-    return {"name": mode.name, "eigenvalue_real_1_s": float(mode.eigenvalue.real),
-            "eigenvalue_imag_1_s": float(mode.eigenvalue.imag),
-            "damping_ratio": finite_or_none(mode.damping_ratio),
-            "natural_frequency_rad_s": float(mode.natural_frequency), "period_s": finite_or_none(mode.period),
-            "time_to_half_s": finite_or_none(mode.time_to_half), "time_to_double_s": finite_or_none(mode.time_to_double)}
-
-
-def is_flight_mode(mode) -> bool:
-    """False for the zero roots of position and heading and the quaternion-norm root."""
-    return not mode.name.startswith(("neutral", "quaternion"))
-
-
-def trim_variables_record(trim) -> dict:
-    """The trim's named unknowns with units in the keys (angles in deg, speed in m/s)."""
-    out = {}
-    for k, v in trim.variables.items():
-        if k == "speed":
-            out["speed_m_s"] = float(v)
-        else:  # every other variable is an angle or an input in rad
-            out[f"{k}_deg"] = math.degrees(float(v))
-    return out
-
-
-def _fmt(v, spec="10.4g"):
-    if v is None:
-        return f"{'-':>{spec.split('.')[0]}}"
-    return format(v, spec)
-
-
-def format_modes(records) -> str:
-    """A text table of mode records (:func:`mode_record`), one line each, units in the header."""
-    width = max([len("mode")] + [len(r["name"]) for r in records])
-    head = f"{'mode':<{width}s} " + " ".join(f"{h:>16s}" for _, h in MODE_COLUMNS[1:])
-    lines = [head, "-" * len(head)]
-    for r in records:
-        lines.append(f"{r['name']:<{width}s} " + " ".join(_fmt(r[k], "16.6g") for k, _ in MODE_COLUMNS[1:]))
-    return "\n".join(lines)
-
-
 def _parser():
     p = argparse.ArgumentParser(prog="python -m flightsim", description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
@@ -164,70 +118,6 @@ def _derivatives_parser(sub) -> None:
                    help="leading-edge separation (the default; --attached for attached flow)")
     d.add_argument("--json", action="store_true", help="print one JSON object (both axes, both scalings)")
     d.add_argument("--no-progress", action="store_true", help="no progress bar over the VLM runs or the table build")
-
-
-def load_aircraft(path, aspect_ratio: float = 1.0, cg: float | None = None):
-    """The aircraft of a TOML file, or :func:`flightsim.default_aircraft` (of that delta aspect
-    ratio) for None, with its centre of mass moved to ``cg`` (x / c) if given (ValueError if
-    unreadable or ``cg`` is not in [0, 1])."""
-    from .aircraft import Aircraft, default_aircraft
-
-    if cg is not None and not (math.isfinite(cg) and 0.0 <= cg <= 1.0):
-        raise ValueError(f"--cg must be an x / c in [0, 1] (aft of the apex), got {cg!r}")
-    try:
-        aircraft = default_aircraft(aspect_ratio) if path is None else Aircraft.from_toml(path)
-    except OSError as exc:
-        raise ValueError(f"cannot read aircraft file {path}: {exc.strerror or exc}") from None
-    except (KeyError, TypeError) as exc:
-        raise ValueError(f"{path}: not an aircraft file ({exc})") from None
-    return aircraft if cg is None else aircraft.replace(cg=cg)
-
-
-def add_table_arguments(parser, sigma_deg, psi_deg) -> None:
-    """The options that choose, build and cache the Eq. (1) tables (the trim command and the
-    flight scenarios), with the default grid ``sigma_deg`` x ``psi_deg`` (deg)."""
-    parser.add_argument("--cache-dir", type=Path, default=None,
-                        help="VLM run cache (default $HIALPHA_CACHE or ~/.cache/hialpha/runs)")
-    parser.add_argument("--no-cache", action="store_true", help="do not read or write the run cache")
-    parser.add_argument("--rows", type=int, default=None,
-                        help="chordwise rows of the delta lattice (default: vlm.DEFAULT_ROWS; the paper's: vlm.PAPER_ROWS, 5)")
-    parser.add_argument("--aspect-ratio", type=float, default=1.0,
-                        help="delta wing aspect ratio (paper: 1; 0.705 is the 80 deg delta); the default aircraft "
-                             "is built for it (flightsim.default_aircraft)")
-    parser.add_argument("--attached", action="store_true", help="attached flow (no leading-edge separation)")
-    parser.add_argument("--table-sigma-deg", type=float, nargs="+", default=list(sigma_deg),
-                        help="sigma grid of the tables, deg")
-    parser.add_argument("--table-psi-deg", type=float, nargs="+", default=list(psi_deg),
-                        help="psi grid of the tables, deg (>= 0; covers -psi by parity)")
-    parser.add_argument("--workers", type=int, default=None, help="processes for the VLM runs of the tables")
-
-
-def build_tables_from_args(args, progress=False) -> tuple:
-    """``(wing, tables)``: the lattice of the options of :func:`add_table_arguments` and its
-    Eq. (1) tables, built (or read from the run cache); ValueError on bad input."""
-    import aero
-    import vlm
-
-    rows = vlm.DEFAULT_ROWS if args.rows is None else args.rows
-    if rows < 1:
-        raise ValueError(f"--rows must be >= 1, got {rows}")
-    wing = vlm.delta_wing(args.aspect_ratio, rows=rows)
-    cache_dir = False if args.no_cache else (args.cache_dir or aero.default_cache_dir())
-    tables = aero.build_tables(wing, np.radians(args.table_sigma_deg), np.radians(args.table_psi_deg),
-                               separation=not args.attached, cache_dir=cache_dir, progress=progress,
-                               workers=args.workers)
-    return wing, tables
-
-
-def tables_from_options(args, progress=False):
-    """Tables from ``args.tables`` or built from the build options (ValueError on bad input)."""
-    import aero
-
-    if args.tables is not None:
-        if not Path(args.tables).is_file():
-            raise ValueError(f"tables file {args.tables} does not exist")
-        return aero.Tables.load(args.tables)
-    return build_tables_from_args(args, progress)[1]
 
 
 def trim_and_linearize(aircraft, tables, rig, sigma_deg, *, speed=15.0, psi0_deg=0.0, guess_deg=0.0):

@@ -37,16 +37,7 @@ import vlm
 
 from . import figures
 from ._cli import scenario_main, write_summary
-
-#: Polhamus TN D-3767 Fig. 12 (AR 1 sharp delta): (alpha deg, CL).
-EXPERIMENT = ((20.1, 0.708), (25.1, 0.916))
-KP, KV = 1.293, 3.137
-
-
-def suction_analogy_cn(alpha):
-    """Polhamus's suction analogy: CN = Kp sin(a) cos(a) + Kv sin(a)^2 (normal force)."""
-    return KP * np.sin(alpha) * np.cos(alpha) + KV * np.sin(alpha) ** 2
-
+from ._reference import EXPERIMENT, suction_analogy_cn
 
 def richardson(points) -> dict:
     """Extrapolations of CN to an infinitely fine lattice from runs ``points`` (dicts with

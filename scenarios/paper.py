@@ -34,9 +34,7 @@ from aero.tables import code_version
 
 from . import figures, report
 from ._cli import scenario_main, write_summary
-
-PAPER_SIGMA_DEG = (20.0, 25.0, 30.0)
-PAPER_PSI_DEG = (0.0, 5.0, 10.0)
+from ._reference import PAPER_PSI_DEG, PAPER_SIGMA_DEG
 #: The steady run whose leading-edge sheets the figures show: sigma (deg) and chords of travel.
 SHEET_SIGMA_DEG, SHEET_TRAVEL = 25.0, 8.0
 

@@ -54,7 +54,7 @@ from aero.validation import gather
 
 from . import breakdown, paper, stability, wing_rock
 from ._cli import output_folder_problem, run_or_exit_code, write_summary
-from .convergence import EXPERIMENT, suction_analogy_cn
+from ._reference import EXPERIMENT, suction_analogy_cn
 
 #: Lifting-surface theory for the flat AR 1 delta: CL_alpha per rad and x_cp / c.
 CL_ALPHA_THEORY, XCP_THEORY = 1.293, 0.6165

@@ -48,18 +48,12 @@ import numpy as np
 
 import aero
 import flightsim as fs
-from flightsim.cli import (
-    build_tables_from_args,
-    finite_or_none,
-    is_flight_mode,
-    load_aircraft,
-    mode_record,
-    trim_variables_record,
-)
+from flightsim.arguments import build_tables_from_args, load_aircraft
+from flightsim.records import finite_or_none, is_flight_mode, mode_record, trim_variables_record
 
 from . import figures
 from ._cli import scenario_main, write_summary
-from .wing_rock import add_table_arguments, analyse_roll
+from ._roll import add_table_arguments, analyse_roll
 
 #: Default table grid, deg: the trim range 15..35 deg (5 x 3 points).
 TABLE_SIGMA_DEG = (15.0, 20.0, 25.0, 30.0, 35.0)
@@ -234,7 +228,7 @@ def trim_points(aircraft, tables, sigma_deg, *, speed=15.0, psi0_deg=0.0, rig_gu
         One per glide trim point and per rig equilibrium (or failed rig trim): ``config``
         (``"glide"``/``"rig"``), ``sigma_deg``, ``equilibrium`` (index at that sigma),
         ``success``, ``message``, ``residual``, ``variables`` (units in the keys), ``psi_deg``
-        (at the moment reference) and, on success, ``modes`` (:func:`flightsim.cli.mode_record`,
+        (at the moment reference) and, on success, ``modes`` (:func:`flightsim.records.mode_record`,
         flight modes only; the rig's oscillation with the nonlinear growth rate and
         frequency), ``stable`` and, for a rig oscillation, ``nonlinear``.
     """

@@ -38,16 +38,11 @@ import numpy as np
 
 import flightsim as fs
 from aero.build import SerialExecutor, default_executor
-from flightsim.cli import build_tables_from_args
+from flightsim.arguments import build_tables_from_args
 
 from . import figures
 from ._cli import scenario_main, write_summary
-from .wing_rock import (
-    add_table_arguments,
-    analyse_roll,
-    check_release,
-    check_release_args,
-)
+from ._roll import add_table_arguments, analyse_roll, check_release, check_release_args
 
 #: Columns of the summary table: (key of a result row, unit in the CSV header).
 COLUMNS = (

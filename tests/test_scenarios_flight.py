@@ -13,7 +13,7 @@ import pytest
 import aero
 import flightsim as fs
 import vlm
-from scenarios import sweep, wing_rock
+from scenarios import _roll, sweep, wing_rock
 
 TABLE_ARGS = ["--attached", "--rows", "3", "--no-progress"]
 
@@ -76,7 +76,7 @@ def test_wing_rock_scenario_reduced(tmp_path, cache_dir):
     for r in summary["results"]:
         for way in ("table", "coupled"):
             a = r[way]["analysis"]
-            assert a["classification"] in wing_rock.CLASSES
+            assert a["classification"] in _roll.CLASSES
             assert a["max_roll_deg"] == pytest.approx(10.0, abs=1e-6)
             assert r[way]["status"] == 0
         assert r["table"]["analysis"]["classification"] == "decay"  # the default model is roll-stable here
