@@ -176,10 +176,10 @@ def trim_spin(system: FlightSystem, *, sigma: float, coning_rate: float | None =
         raise ValueError("pitch_input and roll_input must be different inputs")
     if isinstance(direction, bool) or direction not in (1, -1):
         raise ValueError(f"direction must be 1 (right) or -1 (left), got {direction!r}")
-    lo_u, hi_u = (_checks.real("input_bounds[0]", input_bounds[0], what=" (rad)"), _checks.real("input_bounds[1]", input_bounds[1], what=" (rad)"))
+    lo_u, hi_u = (_checks.real(f"input_bounds[{i}]", input_bounds[i], what=" (rad)") for i in (0, 1))
     if not lo_u < hi_u:
         raise ValueError(f"input_bounds must be (low, high) with low < high, got {input_bounds!r}")
-    lo_r, hi_r = (_checks.real("rate_bounds[0]", rate_bounds[0], what=" (rad/s)"), _checks.real("rate_bounds[1]", rate_bounds[1], what=" (rad/s)"))
+    lo_r, hi_r = (_checks.real(f"rate_bounds[{i}]", rate_bounds[i], what=" (rad/s)") for i in (0, 1))
     if not 0 < lo_r < hi_r:
         raise ValueError(f"rate_bounds must be (low, high) with 0 < low < high, got {rate_bounds!r}")
     _checks.integer("n_scan", n_scan, 2)

@@ -284,7 +284,7 @@ def trim_glide(system: FlightSystem, *, speed: float | None = None, sigma: float
     names_in = system.input_names
     if pitch_input is not None and pitch_input not in names_in:
         raise ValueError(f"pitch_input {pitch_input!r} is not an input of the system {names_in}")
-    lo_u, hi_u = (_checks.real("input_bounds[0]", input_bounds[0], what=" (rad)"), _checks.real("input_bounds[1]", input_bounds[1], what=" (rad)"))
+    lo_u, hi_u = (_checks.real(f"input_bounds[{i}]", input_bounds[i], what=" (rad)") for i in (0, 1))
     if not lo_u < hi_u:
         raise ValueError(f"input_bounds must be (low, high) with low < high, got {input_bounds!r}")
     u_fixed = _inputs(system, inputs, pitch_input)
