@@ -1,8 +1,8 @@
 """Tobak–Schiff aerodynamic model from characteristic motions (the paper's Eq. 1).
 
 * :mod:`aero.tables`: :class:`Tables`, the Eq. (1) terms on a (sigma, psi) grid, and their file.
-* :mod:`aero.characteristic`: the four characteristic motions and the extraction maths
-  (Fourier integrals, Eqs. 4-6 and 8; coning slope).
+* :mod:`aero.characteristic`: the four characteristic motions; :mod:`aero.extraction`, the
+  extraction maths (Fourier integrals, Eqs. 4-6 and 8; coning slope).
 * :mod:`aero.build`: :func:`build_tables`, the runs through any executor, with a resumable cache
   (:mod:`aero.cache`; the executors: :mod:`aero.executors`).
 * :mod:`aero.model`: :class:`TobakSchiffModel`, Eq. (1) as one casadi Function, evaluated
@@ -12,13 +12,7 @@
 Only :mod:`aero.build` and :mod:`aero.validation` run the VLM.  Conventions: docs/conventions.md.
 """
 
-from .characteristic import (
-    CharacteristicMotions,
-    coning_fit,
-    fourier_integrals,
-    oscillation_terms,
-    summarize_diagnostics,
-)
+from .characteristic import CharacteristicMotions, summarize_diagnostics
 from .model import (
     ModelOptions,
     OutOfRangeWarning,
@@ -26,7 +20,7 @@ from .model import (
     transfer_moments,
     transfer_tables,
 )
-from .tables import PARITY, SCHEMA_VERSION, TERMS, Tables
+from .tables import PARITY, TERMS, Tables
 from .validation import Comparison, ValidationCase, compare, compare_cases, paper_cases
 
 #: Names of :mod:`aero.build`, imported on first use, so that ``python -m aero.build`` runs
@@ -49,7 +43,6 @@ def __dir__():
 
 __all__ = [
     "PARITY",
-    "SCHEMA_VERSION",
     "TERMS",
     "CharacteristicMotions",
     "Comparison",
@@ -64,11 +57,8 @@ __all__ = [
     "build_tables",
     "compare",
     "compare_cases",
-    "coning_fit",
     "default_cache_dir",
     "default_executor",
-    "fourier_integrals",
-    "oscillation_terms",
     "paper_cases",
     "summarize_diagnostics",
     "transfer_moments",

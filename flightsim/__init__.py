@@ -42,7 +42,7 @@ from .aircraft import (
 from .airdata import AIRDATA, airdata, eq1_inputs_sym
 from .derivatives import StabilityDerivatives, angle_rate_derivatives, derivatives_from_model, derivatives_from_vlm
 from .integrate import CouplingOptions, IntegrationOptions, Limits, simulate
-from .linearize import Linearization, Mode, jacobians, linearize
+from .linearize import Linearization, Mode, linearize
 from .rigid_body import (
     STATE_NAMES,
     STATE_UNITS,
@@ -94,7 +94,6 @@ __all__ = [
     "free_to_pitch",
     "free_to_roll",
     "inertia_tensor",
-    "jacobians",
     "linearize",
     "quaternion_from_euler",
     "rig_equilibria",
