@@ -188,9 +188,11 @@ def _coupled(system, x0, T, u_of_t, coupling, limits, speed0, progress):
             break
         if events:
             ev = system._events(x)[0].reshape(-1)
-            for i, (name, (_, direction, msg)) in enumerate(events.items()):
-                if direction < 0 and prev_events[i] > 0 >= ev[i] or direction > 0 and prev_events[i] < 0 <= ev[i]:
-                    status, event, message = EVENT, name, f"{msg} between t = {t - h:.6g} and {t:.6g} s"
+            fired = system.events_crossed(prev_events, ev)[0]
+            if fired.any():
+                name = system.event_names[int(np.argmax(fired))]
+                status, event = EVENT, name
+                message = f"{events[name][2]} between t = {t - h:.6g} and {t:.6g} s"
             prev_events = ev
             if status != FINISHED:
                 break

@@ -96,6 +96,15 @@ class FlightSystem:
         self._x_sym, self._u_sym = x, u
         self._rk4 = {}
 
+    def events_crossed(self, before, after) -> np.ndarray:
+        """Which of the rig's terminal events fired between two samples: ``before`` and
+        ``after`` are (n, n_events) event values (``outputs()["events"]``), the result (n,
+        n_events) booleans.  An event fires when its value crosses zero in its direction (a
+        value that reaches zero from the allowed side counts), as solve_ivp's events do."""
+        before, after = np.atleast_2d(np.asarray(before, dtype=float)), np.atleast_2d(np.asarray(after, dtype=float))
+        falling = np.array([self._event_info[name][1] < 0 for name in self.event_names], dtype=bool)
+        return np.where(falling, (before > 0) & (after <= 0), (before < 0) & (after >= 0))
+
     # ------------------------------------------------------------------ functions
     def rhs_function(self) -> ca.Function:
         """dx/dt as a casadi Function: ``(x, u) -> xdot`` (coupled: ``(x, u, history_b) -> xdot``)."""

@@ -121,13 +121,10 @@ def _first_violation(system, outs, limits, speed0, prev_events):
         return None, None
     keys = ("v_cg_b", "omega_b", "force_b", "moment_b", "airdata")
     finite = np.all(np.isfinite(np.hstack([outs[k].reshape(n, -1) for k in keys])), axis=1)
-    names = list(system._event_info)
+    names = system.event_names
     ev = outs["events"].reshape(n, -1)
     before = np.vstack([np.asarray(prev_events, dtype=float).reshape(1, -1), ev[:-1]])
-    crossed = np.zeros((n, len(names)), dtype=bool)
-    for i, name in enumerate(names):
-        direction = system._event_info[name][1]
-        crossed[:, i] = (before[:, i] > 0) & (ev[:, i] <= 0) if direction < 0 else (before[:, i] < 0) & (ev[:, i] >= 0)
+    crossed = system.events_crossed(before, ev)
     in_range = aero.range_margins(outs["airdata"]) >= 0
     speed = np.linalg.norm(outs["v_cg_b"], axis=1)
     rate = np.max(np.abs(outs["omega_b"]), axis=1)

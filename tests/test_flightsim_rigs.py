@@ -127,6 +127,20 @@ def test_leaving_the_table_range_is_a_terminal_event(table_block, aircraft):
         fs.simulate(rig, table_block, rig.initial_state(np.radians(12)), 1.0)
 
 
+def test_an_event_fires_where_its_value_crosses_zero_in_its_direction():
+    """One rule for every integrator (solve_ivp's events, the compiled RK4's samples, the
+    coupled steps): the ground event (altitude, falling) fires from above to at or below
+    zero, never the other way."""
+    ac = fs.Aircraft(mass=1.0, inertia=np.diag([1.0, 1.0, 1.5]))
+    system = fs.FlightSystem(fs.FreeFlight(ac, ground=0.0), fs.NoAero(ac))
+    assert system.event_names == ("ground",)
+    before = np.array([[1.0], [1.0], [0.0], [-1.0], [1.0]])
+    after = np.array([[-1.0], [0.0], [-1.0], [1.0], [0.5]])
+    np.testing.assert_array_equal(system.events_crossed(before, after)[:, 0], [True, True, False, False, False])
+    none = fs.FlightSystem(fs.FreeFlight(ac, ground=None), fs.NoAero(ac))
+    assert none.events_crossed(np.zeros(0), np.zeros(0)).shape == (1, 0)
+
+
 def test_ground_contact_and_divergence_are_terminal_events():
     ac = fs.Aircraft(mass=1.0, inertia=np.diag([1.0, 1.0, 1.5]))
     rig, blk = fs.FreeFlight(ac, ground=0.0), fs.NoAero(ac)
