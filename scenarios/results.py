@@ -26,7 +26,10 @@ by default) instead of copying numbers.  Sections:
    ``--stability-summary`` names one);
 9. wing rock on the free-to-roll rig, the table model against the coupled VLM, for the 76 and
    80 deg deltas (``python -m scenarios.wing_rock --preset levin-katz``, run here unless
-   ``--wing-rock-folder`` names its output).
+   ``--wing-rock-folder`` names its output);
+10. stability derivatives (``flightsim.derivatives_from_vlm`` / ``derivatives_from_model``):
+    the attached lift slope and roll damping against the lattice, and the default wing's
+    derivatives in separated flow by both routes.
 
 Each section ends with its targets and whether they are met.  References: lifting-surface
 theory's CL_alpha 1.293 per rad and x_cp 0.6165 c for AR 1 (the values Polhamus, NASA TN
@@ -92,6 +95,19 @@ SENSITIVITY = (
 #: free-vorticity sums run in mixed precision, which moves steady loads by about 1e-5).
 MOMENTUM_SIGMA_DEG = (20.0, 25.0)
 MOMENTUM_TRAVEL, MOMENTUM_WINDOW = 8.0, 4.0
+
+
+#: Lattices of the attached derivatives' convergence (rows); the separated comparison's
+#: condition (deg), lattice and tables grid (deg; flightsim's command line's).
+DERIVATIVE_ROWS = (4, 5, 6, 8, 10, 14, 20)
+DERIVATIVE_SEPARATED = {"sigma_deg": 20.0, "rows": vlm.DEFAULT_ROWS, "table_sigma_deg": (15.0, 20.0, 25.0, 30.0, 35.0),
+                        "table_psi_deg": (0.0, 5.0, 10.0)}
+#: The derivatives the separated comparison reports, (coefficient, variable), stability axes,
+#: AVL's rate scaling.
+DERIVATIVE_COLUMNS = (("CL", "alpha"), ("CD", "alpha"), ("Cm", "alpha"), ("Cl", "beta"), ("Cn", "beta"),
+                      ("Cl", "p"), ("Cn", "p"), ("CL", "q"), ("Cm", "q"), ("Cl", "r"), ("Cn", "r"))
+#: Slender-wing theory's roll damping of a delta, -pi A / 32 per p b/2V (Ribner), for AR 1.
+CL_P_SLENDER = -np.pi / 32.0
 
 
 #: The scenarios whose summaries the results report: (name, module, summary file); each has an
@@ -164,6 +180,9 @@ def _parser():
                    help="chords at the end of each run over which the loads are averaged (default 4)")
     p.add_argument("--rate-rows", type=int, nargs="*", default=[5, vlm.DEFAULT_ROWS, 16],
                    help=f"lattices of the rate-term section, increasing rows (default 5 {vlm.DEFAULT_ROWS} 16; none: skip)")
+    p.add_argument("--derivative-rows", type=int, nargs="*", default=list(DERIVATIVE_ROWS),
+                   help="lattices of the attached derivatives' convergence, increasing rows (default "
+                        f"{' '.join(map(str, DERIVATIVE_ROWS))}; none: skip the derivatives section)")
     p.add_argument("--cache-dir", type=Path, default=None,
                    help="VLM run cache of the tables built here (default $HIALPHA_CACHE or ~/.cache/hialpha/runs)")
     for name, _, file in SUMMARIES:
@@ -183,6 +202,9 @@ def _check(args) -> None:
         raise ValueError(f"--rows must be increasing lattices of at least 2 rows, got {args.rows}")
     if sorted(set(args.rate_rows)) != list(args.rate_rows) or (args.rate_rows and args.rate_rows[0] < 2):
         raise ValueError(f"--rate-rows must be increasing lattices of at least 2 rows, got {args.rate_rows}")
+    if sorted(set(args.derivative_rows)) != list(args.derivative_rows) or (args.derivative_rows
+                                                                          and args.derivative_rows[0] < 2):
+        raise ValueError(f"--derivative-rows must be increasing lattices of at least 2 rows, got {args.derivative_rows}")
     if vlm.DEFAULT_ROWS not in args.rows:
         raise ValueError(f"--rows must include the default lattice, {vlm.DEFAULT_ROWS} rows, got {args.rows}")
     if not 0 < args.window < args.travel:
@@ -217,14 +239,16 @@ def run(args) -> dict:
         futures += [pool.submit(steady_point, *a) for _, a in jobs]
         points = gather(futures, not args.no_progress, "steady runs")
         rates = _rate_terms(args, pool)
+        derivatives = _derivatives(args, pool) if args.derivative_rows else None
     n_momentum = len(MOMENTUM_SIGMA_DEG) * len(args.rows)
     momentum = sorted(points[:n_momentum], key=lambda p: (p["sigma_deg"], p["rows"]))
-    results = {"attached": [], "separated": [], "sensitivity": [], "momentum": momentum, "rate_terms": rates}
+    results = {"attached": [], "separated": [], "sensitivity": [], "momentum": momentum, "rate_terms": rates,
+               "derivatives": derivatives}
     for (kind, _), point in zip(jobs, points[n_momentum:]):
         results[kind].append(point)
     summary = {"code_version": code_version(), "command": _command(args),
                "wall_time_s": time.perf_counter() - t0, **results,
-               "references": {"CL_alpha": CL_ALPHA_THEORY, "x_cp": XCP_THEORY,
+               "references": {"CL_alpha": CL_ALPHA_THEORY, "x_cp": XCP_THEORY, "Cl_p_slender": CL_P_SLENDER,
                               "experiment_CN": {f"{a:g}": cl / np.cos(np.radians(a)) for a, cl in EXPERIMENT},
                               "suction_analogy_CN": {f"{s:g}": float(suction_analogy_cn(np.radians(s)))
                                                      for s in args.sigma_deg}},
@@ -256,9 +280,34 @@ def _rate_terms(args, pool) -> list:
     return out
 
 
+def _derivatives(args, pool) -> dict:
+    """The attached lift slope and roll damping at alpha = 0 on each ``--derivative-rows``
+    lattice, and the derivatives of the default wing in separated flow
+    (``DERIVATIVE_SEPARATED``) from the VLM runs and from the Eq. (1) tables."""
+    import flightsim as fs
+
+    attached = []
+    for rows in args.derivative_rows:
+        wing = vlm.delta_wing(rows=rows)
+        d = fs.derivatives_from_vlm(wing, 0.0, separation=False, executor=pool)
+        attached.append({"rows": rows, "panels": wing.n_panels, "CL_alpha": d.derivative("CL", "alpha"),
+                         "Cl_p": d.derivative("Cl", "p")})
+    sep = DERIVATIVE_SEPARATED
+    wing, sigma = vlm.delta_wing(rows=sep["rows"]), np.radians(sep["sigma_deg"])
+    tables = build_tables(wing, np.radians(sep["table_sigma_deg"]), np.radians(sep["table_psi_deg"]), pool,
+                          cache_dir=args.cache_dir or default_cache_dir(), progress=not args.no_progress)
+    routes = {}
+    for name, d in (("VLM", fs.derivatives_from_vlm(wing, sigma, executor=pool)),
+                    ("tables", fs.derivatives_from_model(tables, sigma))):
+        c = d.coefficients()
+        routes[name] = {**{k: c[k] for k in ("CL", "CD", "Cm")},
+                        **{f"{k}_{v}": d.derivative(k, v) for k, v in DERIVATIVE_COLUMNS}, "x_np": d.neutral_point}
+    return {"attached": attached, **sep, "separated": routes}
+
+
 #: The options that change the results, which the document's command line shows when they
 #: differ from their defaults (the output, the workers, the cache and the progress bars do not).
-_REPRODUCED = ("rows", "sigma_deg", "sensitivity_sigma_deg", "travel", "window", "rate_rows",
+_REPRODUCED = ("rows", "sigma_deg", "sensitivity_sigma_deg", "travel", "window", "rate_rows", "derivative_rows",
                *(f"{name}_summary" for name, _, _ in SUMMARIES), "wing_rock_folder")
 
 

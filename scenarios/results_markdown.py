@@ -35,6 +35,8 @@ def markdown(summary: dict) -> str:
         lines += _stability_section(summary["stability"])
     if summary.get("wing_rock"):
         lines += _wing_rock_section(summary["wing_rock"])
+    if summary.get("derivatives"):
+        lines += _derivatives_section(summary["derivatives"], ref)
     return "\n".join(lines) + "\n"
 
 
@@ -263,3 +265,38 @@ def _wing_rock_section(summaries) -> list:
             out.append(f"| {label} | {st['inertia_kg_m2']:g} | {st['phi0_deg']:g} deg | {r['sigma_deg']:g} "
                        f"| {cell(r['table'])} | {coupled} |")
     return out + [""]
+
+
+def _derivatives_section(d, ref) -> list:
+    att = d["attached"]
+    out = ["## Stability derivatives", "",
+           "Attached flow at alpha = beta = 0 (`flightsim.derivatives_from_vlm(vlm.delta_wing(rows=n), 0.0, "
+           "separation=False)`: central differences of steady runs; stability axes, AVL's scaling p b/2V), "
+           f"against lifting-surface theory's CL_alpha {ref['CL_alpha']} per rad and slender-wing theory's roll "
+           f"damping -pi A / 32 = {ref['Cl_p_slender']:.4f} (Ribner), which overestimates it at AR 1 as its "
+           "pi A / 2 does the lift slope.", "",
+           "| rows (panels) | " + " | ".join(f"{p['rows']} ({p['panels']})" for p in att) + " |",
+           "|---|" + "---|" * len(att),
+           "| CL_alpha /rad | " + " | ".join(f"{p['CL_alpha']:.4f}" for p in att) + " |",
+           "| Cl_p per p b/2V | " + " | ".join(f"{p['Cl_p']:.5f}" for p in att) + " |", ""]
+    by_rows = {p["rows"]: p for p in att}
+    if vlm.DEFAULT_ROWS in by_rows and 2 * vlm.DEFAULT_ROWS in by_rows:
+        fine, coarse = by_rows[2 * vlm.DEFAULT_ROWS], by_rows[vlm.DEFAULT_ROWS]
+        ext = {k: 2 * fine[k] - coarse[k] for k in ("CL_alpha", "Cl_p")}
+        out += [f"First-order extrapolation from {vlm.DEFAULT_ROWS} and {2 * vlm.DEFAULT_ROWS} rows, 2 C(2n) - C(n): "
+                f"CL_alpha {ext['CL_alpha']:.3f} ({_pct(ext['CL_alpha'] / ref['CL_alpha'] - 1)} from "
+                f"lifting-surface theory), Cl_p {ext['Cl_p']:.4f} ({ext['Cl_p'] / ref['Cl_p_slender']:.2f} of "
+                "slender-wing theory's).", ""]
+    routes = d["separated"]
+    cols = [k for k in next(iter(routes.values()))]
+    grid = (f"sigma {d['table_sigma_deg'][0]:g}-{d['table_sigma_deg'][-1]:g} x psi {d['table_psi_deg'][0]:g}-"
+            f"{d['table_psi_deg'][-1]:g} deg")
+    out += [f"The wing on {d['rows']} rows in separated flow at sigma {d['sigma_deg']:g} deg, beta 0, by both "
+            f"routes: steady VLM runs (quasi-steady rates) and the Eq. (1) tables ({grid}), stability axes, AVL's scaling, moments about 0.5 c.  The static columns "
+            "and the neutral point compare like with like; the q and r columns of the tables route also carry the "
+            "alpha_dot and beta_dot terms of the oscillations (docs/flightsim.md, section 15).", "",
+            "| route | " + " | ".join(cols) + " |", "|---|" + "---:|" * len(cols)]
+    for name, r in routes.items():
+        out.append(f"| {name} | " + " | ".join(f"{r[k]:.4g}" for k in cols) + " |")
+    return out + [""]
+
