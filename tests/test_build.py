@@ -102,7 +102,7 @@ def _entries(folder):
     ({"options": {"core": 0.5}}, TypeError, "options must be a vlm.SolverOptions"),
     ({"separation": "yes"}, TypeError, "separation must be True or False"),
     ({"speed": 0.0}, ValueError, r"speed must be a finite number in \(0"),
-    ({"workers": 0}, ValueError, "workers .*must be an integer in \\[1"),
+    ({"workers": 0}, ValueError, "workers .*must be an integer >= 1"),
     ({"workers": 2.0}, TypeError, "workers .*must be an integer"),
     ({"on_run": "print"}, TypeError, "on_run must be a callable"),
     ({"cache_dir": __file__}, ValueError, "cache_dir must be a directory"),

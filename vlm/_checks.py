@@ -57,8 +57,9 @@ def integer(name: str, value, low=None, high=None) -> int:
         raise TypeError(f"{name} must be an integer, got {value!r} ({type(value).__name__})")
     v = int(value)
     if (low is not None and v < low) or (high is not None and v > high):
-        raise ValueError(f"{name} must be an integer in [{'-inf' if low is None else low}, "
-                         f"{'inf' if high is None else high}], got {value!r}")
+        bounds = (f"in [{low}, {high}]" if low is not None and high is not None
+                  else f">= {low}" if low is not None else f"<= {high}")
+        raise ValueError(f"{name} must be an integer {bounds}, got {value!r}")
     return v
 
 
