@@ -12,7 +12,8 @@
 Only :mod:`aero.build` and :mod:`aero.validation` run the VLM.  Conventions: docs/conventions.md.
 """
 
-from .characteristic import CharacteristicMotions, summarize_diagnostics
+from .characteristic import CharacteristicMotions
+from .extraction import summarize_diagnostics
 from .model import (
     ModelOptions,
     OutOfRangeWarning,

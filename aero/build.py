@@ -34,15 +34,8 @@ import vlm
 from vlm import _checks
 from vlm.simulate import validated_range_warning
 
-from .characteristic import (
-    UNSETTLED_WINDOW,
-    CharacteristicMotions,
-    CharacteristicRun,
-    RunRecord,
-    extract_terms,
-    plan_runs,
-    summarize_diagnostics,
-)
+from .characteristic import UNSETTLED_WINDOW, CharacteristicMotions, CharacteristicRun, RunRecord, plan_runs
+from .extraction import extract_terms, summarize_diagnostics
 from .cache import (  # noqa: F401  (the cache's names stay importable from aero.build)
     CACHE_ENV,
     CACHE_SCHEMA,

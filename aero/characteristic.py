@@ -383,19 +383,3 @@ class RunRecord:
         if self.steady is False:
             return float(np.mean(c[self.travel >= self.travel[-1] - UNSETTLED_WINDOW]))
         return float(c[-1])
-
-
-# The extraction, in its own module; re-exported here (at the end: it imports this module's names).
-from .extraction import (  # noqa: E402, F401
-    ConingFit,
-    ExtractedTerms,
-    FourierIntegrals,
-    OscillationTerms,
-    coning_fit,
-    cycle_terms,
-    extract_terms,
-    fourier_integrals,
-    grid_derivative,
-    oscillation_terms,
-    summarize_diagnostics,
-)

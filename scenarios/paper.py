@@ -28,7 +28,8 @@ import vlm
 from vlm import plotting as vlm_plotting
 from aero import validation
 from aero.build import build_tables, default_cache_dir, default_executor
-from aero.characteristic import CharacteristicMotions, fourier_integrals
+from aero.characteristic import CharacteristicMotions
+from aero.extraction import fourier_integrals
 from aero.model import TobakSchiffModel
 from aero.tables import code_version
 

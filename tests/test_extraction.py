@@ -19,15 +19,10 @@ from aero.characteristic import (
     SEPARATED_TRANSIENT,
     CharacteristicMotions,
     RunRecord,
-    coning_fit,
-    cycle_terms,
-    extract_terms,
-    fourier_integrals,
-    grid_derivative,
-    oscillation_terms,
     plan_oscillation,
     plan_runs,
 )
+from aero.extraction import coning_fit, cycle_terms, extract_terms, fourier_integrals, grid_derivative, oscillation_terms
 from aero.tables import PARITY, TERMS
 
 WING = vlm.delta_wing(rows=vlm.PAPER_ROWS)  # the paper's lattice: U dt = c / 5
