@@ -10,7 +10,6 @@ import numpy as np
 
 from . import _checks
 from .coefficients import COEFFICIENTS
-from .discretisation import Discretisation
 from .geometry import LEADING, Wing
 from .kinematics import body_rates, body_velocity
 from .motion import Motion, MotionState
@@ -207,9 +206,9 @@ def simulate(
     options = options or SolverOptions()
     solver = UnsteadyVLM(wing, separation=separation, options=options, reference_speed=speed)
     c = wing.root_chord
-    grid = Discretisation.resolve(wing, options)
+    grid = solver.discretisation
     per_step = grid.chords_per_step
-    dt = grid.dt(speed)
+    dt = solver.dt_nominal
     n_steps = grid.steps(travel if travel is not None else max_travel)
     window = max(2, int(np.ceil(1.0 / per_step)))
 
