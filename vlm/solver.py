@@ -170,23 +170,21 @@ class UnsteadyVLM(SolverDiagnostics):
         per free node row (1..max_rows + 1), the flat indices of one half of the nodes, of
         their images, and whether a node lies on the plane of symmetry."""
         e = self._sep.nodes
-        image = np.array([int(np.argmin(np.sum((e - e[j] * FLIP) ** 2, axis=1))) for j in range(len(e))])
 
         def symmetric(points):  # the point set is its own mirror image, exactly
             return np.array_equal(np.unique(points, axis=0), np.unique(points * FLIP, axis=0))
 
         mid = 0.5 * (self._ops.seg_a + self._ops.seg_b)
-        self._mirror_ok = bool(self.options.mirror and np.array_equal(e[image], e * FLIP)
-                               and np.array_equal(image[image], np.arange(len(e)))
-                               and symmetric(mid) and symmetric(self.lattice.collocation))
+        self._mirror_ok = bool(self.options.mirror and symmetric(e) and symmetric(mid)
+                               and symmetric(self.lattice.collocation))
         self._mirrored = False
         if not self._mirror_ok:
             return
-        half = np.nonzero(np.arange(len(e)) <= image)[0]
+        half, image, on_plane = mirror_map(e)
         offsets = len(e) * np.arange(self.max_rows + 1)[None, :]  # (1, node rows)
         self._mirror_half = half[:, None] + offsets  # (half nodes, node rows): flat indices
-        self._mirror_image = image[half][:, None] + offsets
-        self._mirror_on_plane = np.broadcast_to((image[half] == half)[:, None], self._mirror_half.shape)
+        self._mirror_image = image[:, None] + offsets
+        self._mirror_on_plane = np.broadcast_to(on_plane[:, None], self._mirror_half.shape)
         # The wake's velocity at the collocation and load points (step 3, _loads).
         self._mirror_col = mirror_map(self.lattice.collocation)
         self._mirror_mid = mirror_map(self._ops.mid)
