@@ -286,7 +286,7 @@ def build_tables(wing: vlm.Wing, sigma, psi, executor: cf.Executor | None = None
     extracted = extract_terms(sigma, psi, runs, records, enforce_parity=enforce_parity)
     _warn_unsteady(extracted.diagnostics, sigma, psi)
     settings = _settings(wing, motions, plans, options, separation, speed, enforce_parity, len(runs), fingerprint)
-    return Tables(sigma, psi, **extracted.terms, wing=wing.describe(), moment_reference=options.moment_reference,
+    return Tables(sigma, psi, **extracted.terms, wing=wing.describe(), moment_reference=wing.moment_reference,
                   settings=settings, diagnostics=extracted.diagnostics)
 
 

@@ -19,7 +19,7 @@ inputs (rad).  The loads are the force in B and the moment **about the centre of
 
 Moment reference and centre of mass.  The tables and the VLM give loads about their moment
 reference point R on the root chord (x / c aft of the apex: ``model.moment_reference``,
-``SolverOptions.moment_reference``).  Both blocks evaluate the aerodynamics with the
+``vlm.Wing.moment_reference``).  Both blocks evaluate the aerodynamics with the
 velocity of R, v_R = v_cg + omega x r_cg->R (so sigma and psi are those of the point the
 tables were built about, and rotation about the centre of mass appears as rotation about R
 plus the translation of R), and transfer the resulting loads exactly to the centre of mass:

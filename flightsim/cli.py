@@ -237,10 +237,9 @@ def derivatives_command(args) -> int:
         rows = vlm.DEFAULT_ROWS if args.rows is None else args.rows
         if rows < 1:
             raise ValueError(f"--rows must be >= 1, got {rows}")
-        wing = vlm.delta_wing(args.aspect_ratio, rows=rows)
-        options = vlm.SolverOptions() if args.moment_reference is None else \
-            vlm.SolverOptions(moment_reference=args.moment_reference)
-        kwargs = dict(separation=not args.attached, options=options, angle_step=math.radians(args.angle_step_deg),
+        reference = {} if args.moment_reference is None else {"moment_reference": args.moment_reference}
+        wing = vlm.delta_wing(args.aspect_ratio, rows=rows, **reference)
+        kwargs = dict(separation=not args.attached, angle_step=math.radians(args.angle_step_deg),
                       rate_step=args.rate_step, steady_tolerance=args.steady_tolerance, max_travel=args.max_travel,
                       progress=progress)
         try:

@@ -76,7 +76,7 @@ def derivatives_from_vlm(wing: vlm.Wing, sigma: float, beta: float = 0.0, *, sep
     Eleven runs: the condition itself and each of :data:`VARIABLES` perturbed by +-step
     (alpha, beta by ``angle_step`` rad; p, q, r by ``rate_step`` of rate b/2V), each at
     constant body velocity and rates until steady.  The moments and the rotations are about
-    ``options.moment_reference`` (x / c; default 0.5).
+    the wing's ``moment_reference`` (x / c; default 0.5).
 
     Parameters
     ----------
@@ -163,6 +163,6 @@ def derivatives_from_vlm(wing: vlm.Wing, sigma: float, beta: float = 0.0, *, sep
         "notes": ["quasi-steady: each rate held constant in a steady run (AVL's definition); no alpha_dot, "
                   "beta_dot terms"],
     }
-    return StabilityDerivatives("vlm", sigma, beta, psi, alpha, float(options.moment_reference), float(wing.area),
+    return StabilityDerivatives("vlm", sigma, beta, psi, alpha, float(wing.moment_reference), float(wing.area),
                                 float(wing.span), float(wing.root_chord), dict(zip(COEFFICIENTS, values[0])), jac,
                                 settings)

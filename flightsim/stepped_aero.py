@@ -170,7 +170,7 @@ class CoupledVLMAero(SteppedAero):
     separation : bool
         Leading-edge separation on (default) or off (attached flow).
     options : vlm.SolverOptions
-        Numerical settings; ``options.moment_reference`` is the reference point R.
+        Numerical settings.  The wing's ``moment_reference`` is the reference point R.
     speed : float
         Reference speed (m/s) of the fixed step ``dt = time_step * c / speed`` (the VLM's
         nominal step at that speed) and of the core radius and wake length.
@@ -205,7 +205,7 @@ class CoupledVLMAero(SteppedAero):
         self.separation = bool(separation)
         self.options = options or vlm.SolverOptions()
         self.speed = float(speed)
-        self.moment_reference = float(self.options.moment_reference)
+        self.moment_reference = float(wing.moment_reference)
         self._state = vlm.UnsteadyVLM(wing, separation=self.separation, options=self.options,
                                       reference_speed=self.speed, density=aircraft.density)
         self.dt = float(self._state.dt_nominal)

@@ -90,7 +90,7 @@ def _sheet_task(out, wing, options, sigma_deg=SHEET_SIGMA_DEG, travel=SHEET_TRAV
     separated = vlm.simulate(wing, motion, travel=travel, options=options, snapshots=[travel])
     attached = vlm.simulate(wing, motion, travel=travel, options=options, separation=False)
     title = f"steady, sigma = {sigma_deg:g} deg"
-    vlm_plotting.plot_crossflow(separated.snapshots[-1], wing, options.moment_reference, out / "sheet_crossflow.png",
+    vlm_plotting.plot_crossflow(separated.snapshots[-1], wing, out / "sheet_crossflow.png",
                                 title=title)
     vlm_plotting.plot_spanwise_loading({"separated": separated, "attached": attached}, out / "spanwise_loading.png",
                                        title=title)

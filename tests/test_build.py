@@ -392,12 +392,14 @@ def test_cache_key_covers_everything_that_determines_a_run():
     others = {
         run_key(runs[1], ident, vlm.SolverOptions(), True, 1.0, fp),  # another motion
         run_key(runs[0], _wing_identity(vlm.delta_wing(rows=4)), vlm.SolverOptions(), True, 1.0, fp),
+        run_key(runs[0], _wing_identity(vlm.delta_wing(rows=3, moment_reference=0.4)), vlm.SolverOptions(), True, 1.0,
+                fp),  # another reference point: the same lattice, other loads
         run_key(runs[0], ident, vlm.SolverOptions(core=0.4), True, 1.0, fp),
         run_key(runs[0], ident, vlm.SolverOptions(), False, 1.0, fp),
         run_key(runs[0], ident, vlm.SolverOptions(), True, 2.0, fp),
         run_key(runs[0], ident, vlm.SolverOptions(), True, 1.0, dict(fp, vlm_sources="edited")),
     }
-    assert base not in others and len(others) == 6
+    assert base not in others and len(others) == 7
     # the steady-state test matters for steady runs only
     tighter, _ = plan_runs(SEP_WING, DEG([25.0]), DEG([0.0]),
                            CharacteristicMotions(pitch_frequency=0.3, roll_frequency=0.3, transient=2.0, max_travel=3.0,

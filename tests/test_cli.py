@@ -180,7 +180,7 @@ def test_plotting_functions_return_path(tmp_path):
     from vlm import plotting
 
     p = plotting.plot_histories(res, tmp_path / "h.png")
-    w = plotting.plot_wake(res.snapshots[-1], wing, res.options.moment_reference, tmp_path / "w.png")
+    w = plotting.plot_wake(res.snapshots[-1], wing, tmp_path / "w.png")
     assert p == tmp_path / "h.png" and p.stat().st_size > 0
     assert w == tmp_path / "w.png" and w.stat().st_size > 0
 
@@ -259,7 +259,7 @@ def test_wake_of_steady_state_run(tmp_path, monkeypatch, capsys, keep_bytes):
 
     monkeypatch.setattr(cli, "simulate", spy)
     shown = []
-    monkeypatch.setattr(cli.plotting, "plot_wake", lambda snap, *a, **k: shown.append(snap) or Path(a[2]))
+    monkeypatch.setattr(cli.plotting, "plot_wake", lambda snap, *a, **k: shown.append(snap) or Path(a[1]))
     data = run_json(["--rows", "3", "--attached", "--wake-length", "1.5", "--wake", tmp_path / "w.png"], capsys)
     assert data["steady"] is True
     assert len(calls) == (1 if keep_bytes is None else 2)

@@ -12,6 +12,8 @@ Layers: unit (closed forms), property (hypothesis), and short VLM runs
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -326,10 +328,11 @@ def test_lattice_rings_are_oriented_plus_z_in_body_axes(separation):
     assert np.all(self_w[complete] > 0)
     # Body axes: the collocation points of a wing spanning -c <= x_apex <= 0 lie in
     # -0.5 c < x_b < 0.5 c with the default moment reference 0.5 c.
-    assert vlm.SolverOptions().moment_reference == 0.5
+    assert w.moment_reference == 0.5
     x = lat.collocation[:, 0]
     assert x.min() > -0.5 and x.max() < 0.5
-    apex_x = vlm.UnsteadyVLM(w, separation=separation, options=vlm.SolverOptions(moment_reference=0.0)).lattice.collocation[:, 0]
+    about_apex = dataclasses.replace(w, moment_reference=0.0)
+    apex_x = vlm.UnsteadyVLM(about_apex, separation=separation).lattice.collocation[:, 0]
     np.testing.assert_allclose(apex_x, x - 0.5, atol=1e-15)
 
 
@@ -388,7 +391,7 @@ def test_moment_reference_transfer_and_cm_sign(separation):
     about the trailing edge (h = 1) nose-up: Cm > 0."""
     w = vlm.delta_wing(rows=4)
     m = vlm.Steady(0.3, 0.1)
-    runs = {h: _final(vlm.simulate(w, m, travel=1.5, separation=separation, options=vlm.SolverOptions(moment_reference=h)))
+    runs = {h: _final(vlm.simulate(vlm.delta_wing(rows=4, moment_reference=h), m, travel=1.5, separation=separation))
             for h in (0.0, 0.5, 1.0)}
     for h in (0.0, 1.0):
         for k in ("CX", "CY", "CN", "Cl"):
@@ -570,6 +573,8 @@ def test_attached_flow_has_leading_edge_suction():
         (lambda: vlm.delta_wing(aspect_ratio=-1), "aspect_ratio"),
         (lambda: vlm.delta_wing(root_chord=0.0), "root_chord"),
         (lambda: vlm.rectangular_wing(aspect_ratio=float("nan")), "aspect_ratio"),
+        (lambda: vlm.delta_wing(moment_reference=float("inf")), "moment_reference"),
+        (lambda: vlm.cropped_delta_wing(moment_reference=12.0), "moment_reference"),
         (lambda: vlm.Steady(sigma=25), "sigma"),
         (lambda: vlm.Steady(sigma=0.3, psi=7.0), "psi"),
         (lambda: vlm.Coning(0.3, 0.0, float("inf")), "rate"),
@@ -595,6 +600,7 @@ def test_invalid_inputs_raise_value_error_naming_the_parameter(make, name):
         (lambda: vlm.delta_wing(rows=2.5), "rows"),
         (lambda: vlm.delta_wing(rows="10"), "rows"),
         (lambda: vlm.delta_wing(root_chord="1"), "root_chord"),
+        (lambda: vlm.rectangular_wing(2.0, moment_reference="0.25"), "moment_reference"),
         (lambda: vlm.Steady(sigma="0.3"), "sigma"),
         (lambda: vlm.SolverOptions(core=True), "core"),
         (lambda: vlm.SolverOptions(mirror=1), "mirror"),

@@ -425,11 +425,11 @@ def main(argv=None) -> int:
     if args.plot is not None:
         files["plot"] = str(plotting.plot_histories(result, args.plot))
     if snap is not None and args.wake is not None:
-        files["wake"] = str(plotting.plot_wake(snap, wing, options.moment_reference, args.wake, title=motion_text))
+        files["wake"] = str(plotting.plot_wake(snap, wing, args.wake, title=motion_text))
     if loading is not None:
         files["loading"] = str(plotting.plot_spanwise_loading(loading, args.loading, title=motion_text))
     if snap is not None and args.crossflow is not None:
-        files["crossflow"] = str(plotting.plot_crossflow(snap, wing, options.moment_reference, args.crossflow,
+        files["crossflow"] = str(plotting.plot_crossflow(snap, wing, args.crossflow,
                                                          title=motion_text))
 
     report = {

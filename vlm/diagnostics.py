@@ -40,7 +40,7 @@ class SolverDiagnostics:
         if n == 0:
             return circulation_centroids(np.zeros((0, 3)), np.zeros(0))
         g = self._buf.gamma_wake[:n] @ self._sep.node_incidence  # (n, n_q): streamwise segment circulations
-        plane = self.options.moment_reference * self.wing.root_chord - x
+        plane = self.wing.moment_reference * self.wing.root_chord - x
         p, _, gx = streamwise_crossings(self._buf.wake[: n + 1], g, plane)
         return circulation_centroids(p, gx)
 

@@ -46,6 +46,11 @@ class Wing:
         Planform outline (x, y) in the apex frame, counter-clockwise in (x, y).
     parameters : dict
         The constructor arguments, for reproducibility (table files record them).
+    moment_reference : float
+        Moment reference point, x / c aft of the apex on the root chord (default 0.5, the
+        paper's).  It is the origin of the solver's body axes: moments are taken about it and
+        prescribed rotations turn about it, as AVL's Xref does.  ``dataclasses.replace(wing,
+        moment_reference=h)`` gives the same lattice about another point.
     """
 
     name: str
@@ -58,8 +63,12 @@ class Wing:
     edge_kind: np.ndarray
     outline: np.ndarray
     parameters: dict = field(default_factory=dict)
+    moment_reference: float = 0.5
 
     def __post_init__(self):
+        object.__setattr__(self, "moment_reference", _checks.real("moment_reference", self.moment_reference, -10.0, 10.0,
+                                                                  low_open=True, high_open=True,
+                                                                  what=" (x / c aft of the apex)"))
         for arr in (self.nodes, self.panels, self.edge_kind, self.outline):
             arr.setflags(write=False)
 
@@ -101,6 +110,7 @@ class Wing:
             "area": self.area,
             "n_panels": self.n_panels,
             **{k: v for k, v in self.parameters.items()},
+            "moment_reference": self.moment_reference,
         }
 
 
@@ -148,7 +158,8 @@ DEFAULT_ROWS = 10
 PAPER_ROWS = 5
 
 
-def delta_wing(aspect_ratio: float = 1.0, rows: int = DEFAULT_ROWS, root_chord: float = 1.0) -> Wing:
+def delta_wing(aspect_ratio: float = 1.0, rows: int = DEFAULT_ROWS, root_chord: float = 1.0,
+               moment_reference: float = 0.5) -> Wing:
     """Flat delta wing: a square grid cut by the leading edges, as in the paper.
 
     The root chord is divided into ``rows`` equal chordwise rows and the half span into
@@ -165,6 +176,9 @@ def delta_wing(aspect_ratio: float = 1.0, rows: int = DEFAULT_ROWS, root_chord: 
         Chordwise rows (>= 1).
     root_chord : float
         Root chord c, m (> 0).
+    moment_reference : float
+        Moment reference point and centre of the rotations, x / c aft of the apex (default
+        0.5, the paper's; :attr:`Wing.moment_reference`).
     """
     aspect_ratio = _checks.positive("aspect_ratio", aspect_ratio)
     rows = _checks.integer("rows", rows, 1)
@@ -186,11 +200,12 @@ def delta_wing(aspect_ratio: float = 1.0, rows: int = DEFAULT_ROWS, root_chord: 
         edge_kind=kinds,
         outline=outline,
         parameters={"planform": "delta", "aspect_ratio": aspect_ratio, "rows": n, "root_chord": c},
+        moment_reference=moment_reference,
     )
 
 
 def cropped_delta_wing(leading_edge_sweep: float = float(np.arctan(4.0)), taper: float = 0.2, rows: int = 5,
-                       root_chord: float = 1.0) -> Wing:
+                       root_chord: float = 1.0, moment_reference: float = 0.5) -> Wing:
     """Flat cropped delta wing: a delta whose tips are cut by streamwise side edges.
 
     The leading edges run from the apex, swept by ``leading_edge_sweep``, over the first
@@ -211,6 +226,9 @@ def cropped_delta_wing(leading_edge_sweep: float = float(np.arctan(4.0)), taper:
         Chordwise rows (>= 1).
     root_chord : float
         Root chord c, m (> 0).
+    moment_reference : float
+        Moment reference point and centre of the rotations, x / c aft of the apex (default
+        0.5, the paper's; :attr:`Wing.moment_reference`).
     """
     sweep = _checks.real("leading_edge_sweep", leading_edge_sweep, 0.0, np.pi / 2, low_open=True, high_open=True,
                          what=" of radians (degrees given? use numpy.radians)")
@@ -242,14 +260,18 @@ def cropped_delta_wing(leading_edge_sweep: float = float(np.arctan(4.0)), taper:
         outline=outline,
         parameters={"planform": "cropped delta", "leading_edge_sweep": sweep, "taper": taper, "rows": rows,
                     "root_chord": c},
+        moment_reference=moment_reference,
     )
 
 
-def rectangular_wing(aspect_ratio: float, rows: int = 4, columns: int = 13, chord: float = 1.0) -> Wing:
+def rectangular_wing(aspect_ratio: float, rows: int = 4, columns: int = 13, chord: float = 1.0,
+                     moment_reference: float = 0.5) -> Wing:
     """Flat rectangular wing of ``rows`` x ``columns`` equal panels.
 
     The leading edge (kind :data:`FRONT`, never separating) lies at x = 0, the trailing edge at
     x = -chord, the side edges (kind :data:`SIDE`) at y = +-b/2 with b = aspect_ratio * chord.
+    ``moment_reference`` is x / c aft of the leading edge (default 0.5, mid-chord;
+    :attr:`Wing.moment_reference`).
     """
     aspect_ratio = _checks.positive("aspect_ratio", aspect_ratio)
     rows = _checks.integer("rows", rows, 1)
@@ -286,4 +308,5 @@ def rectangular_wing(aspect_ratio: float, rows: int = 4, columns: int = 13, chor
         edge_kind=np.array(kinds, dtype=np.int64),
         outline=outline,
         parameters={"planform": "rectangular", "aspect_ratio": aspect_ratio, "rows": rows, "columns": columns, "chord": c},
+        moment_reference=moment_reference,
     )

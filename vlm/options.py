@@ -81,8 +81,6 @@ class SolverOptions:
         Chords of travel over which a shed row moves with the local velocity (free-wake
         roll-up); older rows move with the air, a frozen far wake (docs/method.md, "Far
         wake").
-    moment_reference : float
-        Moment reference point, x / c aft of the apex on the root chord (paper: 0.5).
     max_wake_speed : float
         Largest admissible speed of a free node relative to the body, in units of U.
     kutta : {"lagged", "implicit"}
@@ -110,7 +108,6 @@ class SolverOptions:
     mirror: bool = True
     wake_length: float = 4.0
     rollup_length: float = 2.0
-    moment_reference: float = 0.5
     max_wake_speed: float = 10.0
     kutta: str = "lagged"
     clearance: float = 1.0
@@ -128,7 +125,6 @@ class SolverOptions:
         number("launch_fraction", 0.0, 2.0)
         number("wake_length", 0.0, 1e3)
         number("rollup_length", 0.0, 1e3)
-        number("moment_reference", -10.0, 10.0)
         number("max_wake_speed", 0.0, 1e6)
         number("clearance", 0.0, 100.0, closed_low=True)
         _checks.choice("kutta", self.kutta, ("lagged", "implicit"))

@@ -159,7 +159,7 @@ def plot_histories(result, path) -> Path:
     return _save(fig, path)
 
 
-def plot_wake(snapshot, wing, moment_reference_x, path, title: str | None = None,
+def plot_wake(snapshot, wing, path, title: str | None = None,
               elevation: float = 28.0, azimuth: float = -125.0) -> Path:
     """Draw the wing and its free vortex sheets at one step in 3-D; return ``path``.
 
@@ -168,10 +168,8 @@ def plot_wake(snapshot, wing, moment_reference_x, path, title: str | None = None
     snapshot : vlm.WakeSnapshot
         Wake node rows in body axes (origin at the moment reference point, z down), m.
     wing : vlm.Wing
-        The planform (its outline is in the apex frame).
-    moment_reference_x : float
-        Position of the moment reference point aft of the apex in root chords
-        (``SolverOptions.moment_reference``), which places the body-axis wake on the wing.
+        The planform (its outline is in the apex frame); its ``moment_reference`` places the
+        body-axis wake on it.
     path : str or Path
         Output file; the format follows the extension (PNG when there is none).
     title : str, optional
@@ -188,7 +186,7 @@ def plot_wake(snapshot, wing, moment_reference_x, path, title: str | None = None
 
     c = wing.root_chord
     nodes = np.asarray(snapshot.nodes, dtype=float).copy()
-    nodes[..., 0] -= moment_reference_x * c  # body axes -> apex frame
+    nodes[..., 0] -= wing.moment_reference * c  # body axes -> apex frame
     nodes /= c
     nodes[..., 2] *= -1.0  # z down -> up
     sep_a, sep_b, kinds = (np.asarray(v, dtype=int) for v in (snapshot.sep_a, snapshot.sep_b, snapshot.sep_kind))
@@ -214,7 +212,7 @@ def plot_wake(snapshot, wing, moment_reference_x, path, title: str | None = None
         lw = 0.6 if kind == -1 else 0.9
         ax.add_collection3d(Line3DCollection(np.concatenate([cross, stream]), colors=colour, linewidths=lw))
         handles.append(Line2D([], [], color=colour, lw=1.5, label=label))
-    ax.scatter([-moment_reference_x], [0.0], [0.0], color="k", marker="+", s=40)
+    ax.scatter([-wing.moment_reference], [0.0], [0.0], color="k", marker="+", s=40)
 
     pts = np.concatenate([nodes.reshape(-1, 3), outline])
     lo, hi = pts.min(axis=0), pts.max(axis=0)
@@ -238,7 +236,7 @@ def plot_wake(snapshot, wing, moment_reference_x, path, title: str | None = None
     return _save(fig, path)
 
 
-def plot_crossflow(snapshot, wing, moment_reference_x, path, stations=(0.5, 0.8, 1.0),
+def plot_crossflow(snapshot, wing, path, stations=(0.5, 0.8, 1.0),
                    title: str | None = None) -> Path:
     """Draw the leading-edge sheets where they cross planes normal to the root chord; return
     ``path``.
@@ -248,10 +246,7 @@ def plot_crossflow(snapshot, wing, moment_reference_x, path, stations=(0.5, 0.8,
     snapshot : vlm.WakeSnapshot
         Wake node rows in body axes (origin at the moment reference point, z down), m.
     wing : vlm.Wing
-        The planform.
-    moment_reference_x : float
-        Position of the moment reference point aft of the apex in root chords
-        (``SolverOptions.moment_reference``).
+        The planform; its ``moment_reference`` places the body-axis wake on it.
     path : str or Path
         Output file; the format follows the extension (PNG when there is none).
     stations : sequence of float
@@ -277,7 +272,7 @@ def plot_crossflow(snapshot, wing, moment_reference_x, path, stations=(0.5, 0.8,
         semispan = float(np.max(np.abs(y[inside]))) if np.any(inside) else 0.5 * wing.span
         if np.any(inside):
             ax.plot([-1.0, 1.0], [0.0, 0.0], color="k", lw=2.5, label="wing")
-        cut = snapshot.crossflow((moment_reference_x - x) * c)
+        cut = snapshot.crossflow((wing.moment_reference - x) * c)
         for side in ("starboard", "port"):
             trace, (yc, zc, gamma) = cut[side]["trace"], cut[side]["core"]
             if trace.size:

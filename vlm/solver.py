@@ -129,7 +129,7 @@ class UnsteadyVLM(SolverDiagnostics):
         self.reference_speed = float(reference_speed)
         self.density = float(density)
         c = wing.root_chord
-        self.lattice = lat = build_lattice(wing, self.separation, -options.moment_reference * c)
+        self.lattice = lat = build_lattice(wing, self.separation, -wing.moment_reference * c)
         self.discretisation = grid = Discretisation.resolve(wing, options)
         self.dt_nominal = grid.dt(reference_speed)
         self.core_radius, self.shed_core_radius, self.bound_core_radius = (
@@ -469,7 +469,7 @@ class UnsteadyVLM(SolverDiagnostics):
         if not np.any(near):
             return 0
         idx = np.nonzero(near)[0]
-        apex_x = new[idx, 0] - self.options.moment_reference * self.wing.root_chord
+        apex_x = new[idx, 0] - self.wing.moment_reference * self.wing.root_chord
         hit = idx[self.wing.contains(apex_x, new[idx, 1])]
         side = np.where(z0[hit] != 0.0, np.sign(z0[hit]), np.sign(z1[hit]))
         side[side == 0.0] = -1.0
