@@ -37,7 +37,7 @@ _CHILD = r"""
 import json, sys, time
 import numpy as np
 import vlm
-sizes, repeats, options = json.loads(sys.argv[1]), int(sys.argv[2]), vlm.SolverOptions(**json.loads(sys.argv[3]))
+sizes, repeats, options = json.loads(sys.argv[1]), int(sys.argv[2]), vlm.SolverOptions().replace(**json.loads(sys.argv[3]))
 vlm.simulate(vlm.delta_wing(rows=5), vlm.Steady(np.radians(20)), travel=2, options=options)  # JIT warm-up
 out = {}
 for n in sizes:
@@ -53,7 +53,7 @@ print(json.dumps(out))
 
 def time_tree(tree: str, rows: int, repeats: int, threads: int | None, options: dict | None = None) -> dict:
     """Median wall time and final CN of the 10-chord run on ``rows`` rows, code from ``tree``,
-    with ``vlm.SolverOptions(**options)``."""
+    with ``vlm.SolverOptions().replace(**options)``."""
     env = dict(os.environ, PYTHONPATH=tree)
     if threads:
         env["NUMBA_NUM_THREADS"] = str(threads)

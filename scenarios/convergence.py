@@ -10,7 +10,7 @@ vanishes), and the centre of pressure (docs/method.md, "Convergence").  The summ
 observed order; on the default path the core shrinks with the lattice, and the core sets the
 separated loads, so these are not the scheme's core-free limit.  ``--core-radius`` holds the
 vortex core fixed instead (at a fixed core the lattice converges quickly); ``--shed-core`` lets
-it grow with the vorticity's age from that fraction (``vlm.SolverOptions.shed_core``) and
+it grow with the vorticity's age from that fraction (``vlm.NumericalScheme.shed_core``) and
 ``--bound-core`` sets the core with which the wing acts on the sheet (``bound_core``).  Each lattice also
 runs ``--small-incidence-deg`` (0.5 deg) with and without separation: the excess over attached
 flow divided by sin a there is the first-order part of the separated excess, which should
@@ -27,6 +27,7 @@ AR 1) and Kv = 3.137.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 import time
 from pathlib import Path
@@ -83,10 +84,10 @@ def _parser():
                            "one row chord and twice the radius (at a fixed core the loads are converged in the step)")
     p.add_argument("--shed-core", type=float, default=1.0, metavar="FRACTION",
                    help="core of newly shed vorticity as a fraction of the core, in (0, 1]; it grows to the core over "
-                        "one chord (vlm.SolverOptions.shed_core; default 1: one core)")
+                        "one chord (vlm.NumericalScheme.shed_core; default 1: one core)")
     p.add_argument("--bound-core", type=float, default=None, metavar="FRACTION",
                    help="core with which the wing's bound segments act on free nodes, a fraction of the core in "
-                        "[0, 1] (vlm.SolverOptions.bound_core; default 1/sqrt(3), the sheet-equivalent core; 0: the "
+                        "[0, 1] (vlm.NumericalScheme.bound_core; default 1/sqrt(3), the sheet-equivalent core; 0: the "
                         "singular law; 1: the free core)")
     p.add_argument("--precision", choices=("double", "mixed"), default="double",
                    help="arithmetic of the free vorticity's velocity sums (vlm.SolverOptions.precision; mixed: float32, "
@@ -126,8 +127,8 @@ def run(args) -> dict:
         options = _options(args, wing)
         core_radius = options.core * options.chords_per_step(wing)
         entry.update(time_step=options.chords_per_step(wing), core_radius=core_radius, precision=options.precision,
-                     shed_core_radius=options.shed_core * core_radius,
-                     bound_core_radius=options.bound_core * core_radius)
+                     shed_core_radius=options.scheme.shed_core * core_radius,
+                     bound_core_radius=options.scheme.bound_core * core_radius)
         try:
             r = vlm.simulate(wing, motion, travel=args.travel, options=options)
             attached = vlm.simulate(wing, motion, separation=False, max_travel=args.travel, options=options).final()["CN"]
@@ -158,7 +159,7 @@ def run(args) -> dict:
         "extrapolation": {f"{k:g}": v for k, v in extrapolated.items() if v},
         "experiment_CN": {f"{a:g}": cl / np.cos(np.radians(a)) for a, cl in EXPERIMENT},
         "suction_analogy_CN": {f"{s:g}": float(suction_analogy_cn(np.radians(s))) for s in args.sigma_deg},
-        "options_finest": {k: getattr(finest, k) for k in vlm.SolverOptions.__dataclass_fields__},
+        "options_finest": dataclasses.asdict(finest),
         "core": "fixed radius" if args.core_radius is not None else "refined with the lattice",
     }
     _figure(args.out / "convergence.png", args, results, summary)
@@ -182,9 +183,9 @@ def _options(args, wing) -> vlm.SolverOptions:
              **({} if args.bound_core is None else {"bound_core": args.bound_core})}
     if args.core_radius is not None:
         step = min(wing.row_chord / wing.root_chord, 2.0 * args.core_radius)
-        return vlm.SolverOptions(time_step=step, core=args.core_radius / step, **cores)
+        return vlm.SolverOptions().replace(time_step=step, core=args.core_radius / step, **cores)
     core = {} if args.core is None else {"core": args.core}
-    return vlm.SolverOptions(**cores, **core)
+    return vlm.SolverOptions().replace(**cores, **core)
 
 
 #: Observed convergence orders an extrapolation is drawn for: outside this range the three

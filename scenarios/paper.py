@@ -18,6 +18,7 @@ Exit status 0 on success, 2 on bad arguments, 3 when a VLM run diverges.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 import time
 from pathlib import Path
@@ -56,7 +57,7 @@ def _parser():
     p.add_argument("--attached", action="store_true", help="attached flow (no leading-edge separation)")
     p.add_argument("--shed-core", type=float, default=None, metavar="FRACTION",
                    help="core of newly shed vorticity as a fraction of the core, in (0, 1] "
-                        "(vlm.SolverOptions.shed_core; default 1: one core)")
+                        "(vlm.NumericalScheme.shed_core; default 1: one core)")
     p.add_argument("--precision", choices=("double", "mixed"), default="mixed",
                    help="arithmetic of the free-vorticity sums (vlm.SolverOptions.precision; default mixed: float32 "
                         "sums, about twice as fast, the validation's errors the same as with double to 4 digits; "
@@ -126,7 +127,7 @@ def run(args) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     wing = vlm.delta_wing(args.aspect_ratio, rows=args.rows)
     chosen = {"shed_core": args.shed_core, "precision": args.precision}  # None: the library default
-    options = vlm.SolverOptions(**{k: v for k, v in chosen.items() if v is not None})
+    options = vlm.SolverOptions().replace(**{k: v for k, v in chosen.items() if v is not None})
     separation = not args.attached
     motions = CharacteristicMotions()
     progress = not args.no_progress
@@ -173,7 +174,7 @@ def run(args) -> dict:
         "code_version": code_version(),
         "wing": wing.describe(),
         "separation": separation,
-        "solver_options": {k: getattr(options, k) for k in options.__dataclass_fields__},
+        "solver_options": dataclasses.asdict(options),
         "characteristic_motions": motions.to_dict(),
         "grid_deg": {"sigma": list(args.sigma_deg), "psi": list(args.psi_deg)},
         "wall_time_s": {"tables": t_build, "all_vlm_runs": t_total},

@@ -122,11 +122,11 @@ def steady_point(rows: int, sigma_deg: float, separation: bool, travel: float, w
                  options: dict) -> dict:
     """One steady run of the AR 1 delta on ``rows`` rows: the mean and the spread of CN and
     Cm over the last ``window`` chords of ``travel``, the centre of pressure (x / c) and the
-    lift slope CL / alpha; ``options`` are ``vlm.SolverOptions`` keywords."""
+    lift slope CL / alpha; ``options`` are ``vlm.SolverOptions.replace`` keywords."""
     wing = vlm.delta_wing(rows=rows)
     t0 = time.perf_counter()
     r = vlm.simulate(wing, vlm.Steady(np.radians(sigma_deg)), travel=travel, separation=separation,
-                     options=vlm.SolverOptions(**options))
+                     options=vlm.SolverOptions().replace(**options))
     last = r.travel >= r.travel[-1] - window
     c = {k: np.asarray(r.coefficients[k])[last] for k in ("CN", "CX", "Cm")}
     alpha = np.radians(sigma_deg)
@@ -144,7 +144,7 @@ def momentum_point(rows: int, sigma_deg: float, travel: float = MOMENTUM_TRAVEL,
     means over the last ``window`` chords, with the whole wake free to roll up and kept: the
     theorem then holds to the extent that the discrete free elements are force-free."""
     wing = vlm.delta_wing(rows=rows)
-    free = vlm.SolverOptions(wake_length=travel + 1.0, rollup_length=travel + 1.0, precision="mixed")
+    free = vlm.SolverOptions().replace(wake_length=travel + 1.0, rollup_length=travel + 1.0, precision="mixed")
     solver = vlm.UnsteadyVLM(wing, options=free)
     v_b = vlm.kinematics.body_velocity(1.0, np.radians(sigma_deg), 0.0)
     steps = int(round(travel / solver.dt_nominal))

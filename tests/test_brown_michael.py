@@ -44,7 +44,7 @@ def test_brown_michael_tends_to_slender_wing_theory_and_meets_its_conditions():
 def _steady_sheet(shed_core=1.0):
     """UnsteadyVLM of the AR 1 delta, 10 rows, leading-edge separation, after 8 chords at 20 deg."""
     w = vlm.delta_wing(rows=10)
-    s = vlm.UnsteadyVLM(w, separation=True, options=vlm.SolverOptions(shed_core=shed_core))
+    s = vlm.UnsteadyVLM(w, separation=True, options=vlm.SolverOptions(scheme=vlm.NumericalScheme(shed_core=shed_core)))
     v_b = body_velocity(1.0, np.radians(20.0), 0.0)
     for _ in range(round(8 / s.options.chords_per_step(w))):
         s.step(v_b, np.zeros(3))

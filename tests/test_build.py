@@ -250,7 +250,7 @@ def test_divergence_is_reported_with_the_grid_point_and_motion():
     (it may come back from a worker process)."""
     with pytest.raises(RunDivergedError) as err:
         build_tables(SEP_WING, DEG([25.0]), DEG([5.0]), SerialExecutor(), motions=SEP_MOTIONS,
-                     options=vlm.SolverOptions(max_wake_speed=0.5), progress=False)
+                     options=vlm.SolverOptions(scheme=vlm.NumericalScheme(max_wake_speed=0.5)), progress=False)
     e = err.value
     assert isinstance(e, vlm.VLMDivergenceError) and e.step == 2 and "wake node speed" in e.quantity
     assert "sigma = 25 deg, psi = 5 deg" in str(e) and "VLM diverged at step 2" in str(e)

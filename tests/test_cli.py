@@ -137,7 +137,7 @@ def test_rectangular_paper_preset_and_overrides(capsys):
     assert data["wing"]["rows"] == 5 and data["wing"]["columns"] == 4  # paper preset: 5 rows
     opts = data["settings"]["solver_options"]
     assert opts["time_step"] == pytest.approx(0.2)
-    assert opts["wake_length"] == 2.0 and opts["core"] == 0.3 and opts["shed_core"] == 0.5
+    assert opts["wake_length"] == 2.0 and opts["core"] == 0.3 and opts["scheme"]["shed_core"] == 0.5
     assert abs(data["coefficients"]["Cl"]) < 1e-9
 
 

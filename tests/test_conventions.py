@@ -582,11 +582,11 @@ def test_attached_flow_has_leading_edge_suction():
         (lambda: vlm.PitchOscillation(sigma0=0.3, psi0=0.0, amplitude=-0.03, omega=1.0), "amplitude"),
         (lambda: vlm.RollOscillation(sigma0=0.3, psi0=0.0, amplitude=0.03, omega=-1.0), "omega"),
         (lambda: vlm.SolverOptions(core=-1), "core"),
-        (lambda: vlm.SolverOptions(shed_core=0.0), "shed_core"),
-        (lambda: vlm.SolverOptions(shed_core=1.5), "shed_core"),
-        (lambda: vlm.SolverOptions(core_growth=0.0), "core_growth"),
+        (lambda: vlm.NumericalScheme(shed_core=0.0), "shed_core"),
+        (lambda: vlm.NumericalScheme(shed_core=1.5), "shed_core"),
+        (lambda: vlm.NumericalScheme(core_growth=0.0), "core_growth"),
         (lambda: vlm.SolverOptions(time_step=0.0), "time_step"),
-        (lambda: vlm.SolverOptions(convection="rk4"), "convection"),
+        (lambda: vlm.NumericalScheme(convection="rk4"), "convection"),
     ],
 )
 def test_invalid_inputs_raise_value_error_naming_the_parameter(make, name):
@@ -615,3 +615,22 @@ def test_inputs_of_the_wrong_type_raise_type_error_naming_the_parameter(make, na
     both name the parameter."""
     with pytest.raises(TypeError, match=rf"\b{name}\b"):
         make()
+
+
+def test_solver_options_replace_routes_each_setting_to_its_object():
+    """``SolverOptions.replace`` takes the user's settings and the scheme's alike, by name, and
+    refuses a name neither has (with the closest name), as a dataclass constructor would."""
+    base = vlm.SolverOptions()
+    changed = base.replace(core=0.4, bound_core=0.0, kutta="implicit")
+    assert changed.core == 0.4 and changed.time_step is None
+    assert changed.scheme == vlm.NumericalScheme(bound_core=0.0, kutta="implicit")
+    assert base.scheme == vlm.NumericalScheme()  # frozen: the original is untouched
+    assert base.replace() == base
+    assert base.replace(scheme=vlm.NumericalScheme(clearance=0.0), kutta="implicit").scheme == \
+        vlm.NumericalScheme(clearance=0.0, kutta="implicit")
+    with pytest.raises(TypeError, match="'bound_cores'.*'bound_core'"):
+        base.replace(bound_cores=0.0)
+    with pytest.raises(ValueError, match="clearance"):
+        base.replace(clearance=-1.0)
+    with pytest.raises(TypeError, match="scheme"):
+        vlm.SolverOptions(scheme={"bound_core": 0.0})

@@ -23,7 +23,7 @@ def test_the_default_options_resolve_to_one_row_chord_per_step_and_half_of_it_fo
 def test_a_shed_core_grows_as_a_diffusing_vortex_to_the_full_core():
     """r^2 grows linearly with age (Lamb-Oseen) from shed_core x core to core over core_growth
     chords, then stays."""
-    grid = vlm.Discretisation.resolve(vlm.delta_wing(rows=10), vlm.SolverOptions(shed_core=0.25, core_growth=1.0))
+    grid = vlm.Discretisation.resolve(vlm.delta_wing(rows=10), vlm.SolverOptions(scheme=vlm.NumericalScheme(shed_core=0.25, core_growth=1.0)))
     r = grid.core_at_age(np.arange(15))
     r0, r1 = 0.25 * grid.core_radius, grid.core_radius
     np.testing.assert_allclose(r[:11] ** 2, r0**2 + (r1**2 - r0**2) * np.arange(11) / 10, rtol=1e-13)

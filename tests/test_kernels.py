@@ -87,7 +87,7 @@ def test_single_precision_kernel_is_within_its_stated_error():
 
 
 def test_per_segment_cores_are_each_segments_own():
-    """A core radius per segment (SolverOptions.shed_core: the core grows with the age of the
+    """A core radius per segment (NumericalScheme.shed_core: the core grows with the age of the
     vorticity) gives the sum of each segment's law with its own core, zero-circulation
     segments dropped together with their cores; for each segment the Scully swirl of a long
     line, Gamma h / (2 pi (h^2 + core^2)), checks the pairing of segment and core."""

@@ -33,7 +33,7 @@ def _rate_terms(options):
     return out
 
 
-@pytest.mark.parametrize("options", [vlm.SolverOptions(), vlm.SolverOptions(clearance=0.0)], ids=["default", "no layer"])
+@pytest.mark.parametrize("options", [vlm.SolverOptions(), vlm.SolverOptions(scheme=vlm.NumericalScheme(clearance=0.0))], ids=["default", "no layer"])
 def test_rate_terms_are_linear_in_the_amplitude(options):
     small, large = _rate_terms(options)
     # each term against the largest of the three in size, so that a term near zero is not

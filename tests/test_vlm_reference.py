@@ -124,7 +124,7 @@ def test_lagged_and_implicit_kutta_reach_the_same_steady_state():
     a = np.radians(8.0)
     w = vlm.delta_wing(rows=5)
     cn = [vlm.simulate(w, vlm.Steady(a), travel=None, separation=False,
-                       options=vlm.SolverOptions(kutta=k)).final()["CN"] for k in ("lagged", "implicit")]
+                       options=vlm.SolverOptions(scheme=vlm.NumericalScheme(kutta=k))).final()["CN"] for k in ("lagged", "implicit")]
     assert abs(cn[0] - cn[1]) < 1e-3 * cn[0]
 
 
@@ -250,13 +250,13 @@ def test_free_sheets_keep_off_the_wing():
     apex_x = nodes[:, 0] - 0.5 * w.root_chord
     over = w.contains(apex_x, nodes[:, 1])
     assert over.any()
-    assert np.all(np.abs(nodes[over, 2]) >= solver.options.clearance * solver.core_radius - 1e-12)
+    assert np.all(np.abs(nodes[over, 2]) >= solver.options.scheme.clearance * solver.core_radius - 1e-12)
 
 
 def test_blow_up_is_reported_with_step_and_quantity():
     """A run whose wake speeds exceed the admissible limit stops with VLMDivergenceError."""
     w = vlm.delta_wing(rows=3)
-    opts = vlm.SolverOptions(max_wake_speed=0.5)  # free nodes move at about U: must trip
+    opts = vlm.SolverOptions(scheme=vlm.NumericalScheme(max_wake_speed=0.5))  # free nodes move at about U: must trip
     with pytest.raises(vlm.VLMDivergenceError) as err:
         vlm.simulate(w, vlm.Steady(np.radians(20.0)), travel=2.0, options=opts)
     assert err.value.step == 2 and "wake node speed" in str(err.value)
@@ -552,7 +552,7 @@ def test_young_vorticity_core_hardly_moves_the_loads():
     numerical length's effect), 10 and 20 rows within 8 % of each other; and ``shed_core`` 1
     is the default, bitwise, whatever ``core_growth``."""
     a = np.radians(20.0)
-    young = vlm.SolverOptions(shed_core=0.25)
+    young = vlm.SolverOptions(scheme=vlm.NumericalScheme(shed_core=0.25))
     cn = {}
     for rows in (10, 20):
         r = vlm.simulate(vlm.delta_wing(rows=rows), vlm.Steady(a), max_travel=10.0, options=young)
@@ -562,7 +562,7 @@ def test_young_vorticity_core_hardly_moves_the_loads():
     assert abs(cn[10] / _separated_cn_20(10).final()["CN"] - 1.0) < 0.05, cn
     w = vlm.delta_wing(rows=5)
     runs = [vlm.simulate(w, vlm.Steady(a), travel=2.0, options=o).coefficients["CN"]
-            for o in (vlm.SolverOptions(), vlm.SolverOptions(shed_core=1.0, core_growth=3.0))]
+            for o in (vlm.SolverOptions(), vlm.SolverOptions(scheme=vlm.NumericalScheme(shed_core=1.0, core_growth=3.0)))]
     assert np.array_equal(*runs)
 
 
@@ -598,8 +598,8 @@ def test_the_bound_on_free_core_is_a_numerical_length_that_goes_with_the_lattice
     runs short."""
     cn = {}
     for rows in (10, 20):
-        for law, bound_core in (("free", 1.0), ("singular", 0.0), ("default", vlm.SolverOptions().bound_core)):
-            options = vlm.SolverOptions(bound_core=bound_core, precision="mixed")
+        for law, bound_core in (("free", 1.0), ("singular", 0.0), ("default", vlm.NumericalScheme().bound_core)):
+            options = vlm.SolverOptions(precision="mixed").replace(bound_core=bound_core)
             r = vlm.simulate(vlm.delta_wing(rows=rows), vlm.Steady(np.radians(20.0)), travel=8.0, options=options)
             n = len(r.travel) // 5
             c_n, c_m = r.coefficients["CN"][-n:].mean(), r.coefficients["Cm"][-n:].mean()

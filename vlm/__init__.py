@@ -14,12 +14,12 @@ from .resources import VLMMemoryError
 from .simulate import OutsideValidatedRangeWarning, VLMResult, WakeSnapshot, simulate
 from .coefficients import COEFFICIENTS
 from .discretisation import Discretisation
-from .options import PAPER, SolverOptions
+from .options import PAPER, NumericalScheme, SolverOptions
 from .solver import StepLoads, UnsteadyVLM, VLMDivergenceError
 
 __all__ = [
     "Wing", "delta_wing", "DEFAULT_ROWS", "PAPER_ROWS", "cropped_delta_wing", "rectangular_wing",
     "Motion", "MotionState", "Steady", "Coning", "PitchOscillation", "RollOscillation", "CombinedMotion", "PrescribedMotion",
     "simulate", "VLMResult", "WakeSnapshot", "OutsideValidatedRangeWarning",
-    "UnsteadyVLM", "SolverOptions", "Discretisation", "StepLoads", "VLMDivergenceError", "VLMMemoryError", "COEFFICIENTS", "PAPER",
+    "UnsteadyVLM", "SolverOptions", "NumericalScheme", "Discretisation", "StepLoads", "VLMDivergenceError", "VLMMemoryError", "COEFFICIENTS", "PAPER",
 ]

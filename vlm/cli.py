@@ -256,7 +256,7 @@ def _wing(args):
 def _options(args):
     base = PAPER if args.preset == "paper" else SolverOptions()
     overrides = {k: getattr(args, k) for k in ("time_step", "core", "shed_core", "bound_core", "wake_length", "precision") if getattr(args, k) is not None}
-    return dataclasses.replace(base, **overrides)
+    return base.replace(**overrides)
 
 
 class _Renamed(argparse.Action):

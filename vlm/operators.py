@@ -60,7 +60,7 @@ class BoundOperators:
 
 def bound_operators(lat: Lattice, lagged: bool) -> BoundOperators:
     """The operators of lattice ``lat``; ``lagged``: the Kutta condition of that name
-    (``SolverOptions.kutta``), whose shedding edges count among the bound segments."""
+    (``NumericalScheme.kutta``), whose shedding edges count among the bound segments."""
     seg_nodes, incidence = lat.seg_nodes, lat.seg_incidence
     nl = seg_nodes.shape[0]
     if lagged:

@@ -1,22 +1,111 @@
-"""The vortex-lattice solver's numerical settings (:class:`SolverOptions`) and the paper's."""
+"""The vortex-lattice solver's settings: the user's (:class:`SolverOptions`), the separated-flow
+scheme's own (:class:`NumericalScheme`) and the paper's resolution (:data:`PAPER`)."""
 
 from __future__ import annotations
 
+import dataclasses
+import difflib
 import math
 from dataclasses import dataclass
 
 from . import _checks
 from .geometry import Wing
 
-#: Default ``SolverOptions.bound_core``: with the default step (one row chord) and core (half
+#: Default ``NumericalScheme.bound_core``: with the default step (one row chord) and core (half
 #: of it) the bound segments act on free nodes with a core of row_chord / sqrt(12), the
 #: root-mean-square half-width of the one-panel strip of vorticity a bound segment stands for.
 SHEET_BOUND_CORE = 1.0 / math.sqrt(3.0)
 
 
 @dataclass(frozen=True)
+class NumericalScheme:
+    """The separated-flow scheme's own lengths and choices (all lengths relative to the wing).
+
+    Each default is the one the validation and convergence studies were run with; a
+    sensitivity or ablation study varies them, a user normally leaves them.  They are
+    fields rather than module constants so that they reach worker processes and the run
+    cache's key like every other setting.
+
+    Attributes
+    ----------
+    shed_core : float
+        Core radius of vorticity when it is shed, as a fraction of ``SolverOptions.core``, in
+        (0, 1].  The core then grows with the vorticity's age, its square linearly as a
+        diffusing Lamb-Oseen vortex's (r_c^2 = r_0^2 + 4 alpha nu t), to the full core after
+        ``core_growth`` chords of travel, and stays there.  1 (default): one core for all
+        free vorticity.
+    core_growth : float
+        Chords of travel over which the core grows from ``shed_core`` x core to the core
+        (ages are counted in nominal steps).
+    bound_core : float
+        Core radius with which the wing's bound segments act on free nodes, as a fraction of
+        ``SolverOptions.core``, in [0, 1].  A bound segment stands for the vorticity of a
+        strip one panel wide; the default, 1/sqrt(3) (``SHEET_BOUND_CORE``), gives with the
+        default step and core a radius of row_chord / sqrt(12), the strip's root-mean-square
+        half-width.  0 is the singular law (as the bound lattice acts on its own collocation
+        points), 1 the free core.  The separated loads rise with it on a given lattice and
+        all three converge to one value as the lattice is refined, 0 from below and 1 from
+        above (their gap falls as the row spacing); the default is the nearest to that value
+        from 10 rows on (docs/method.md, "Status of the separated solution").  The launch
+        velocity on the edge always uses the full core (``UnsteadyVLM._launch``).
+    launch_fraction : float
+        Leading-edge shedding: the newest free row lies at edge + launch_fraction dt u, u the
+        full local velocity on the edge (kinematic, bound and wake-induced, relative to the
+        body), so the newest ring spans the vorticity shed during the step (1, default) and
+        leaves the edge in the direction the flow takes.  Trailing and side edges use
+        Ansari's rule (``TRAILING_FRACTION``).
+    clearance : float
+        Smallest height of a convected free node over the planform, in core radii (its own
+        row's): a node that comes closer is lifted back (nodes that cross the wing are
+        reflected whatever the value; newly launched nodes are only reflected).  0 turns it
+        off (docs/method.md, "The clearance layer").
+    rollup_length : float
+        Chords of travel over which a shed row moves with the local velocity (free-wake
+        roll-up); older rows move with the air, a frozen far wake (docs/method.md, "Far
+        wake").
+    kutta : {"lagged", "implicit"}
+        Kutta condition at the shedding edges: the newest wake ring carries its parent's
+        circulation of the previous step (lagged, as Katz & Plotkin's Program 16; the edge
+        holds the circulation shed in the step as bound vorticity) or of this step
+        (implicit, solved together with the wing).  Lagged is the default: its impulsive
+        start extrapolates to Wagner's function (tests/test_vlm_reference.py), the implicit
+        one does not.
+    convection : {"heun", "euler"}
+        Time integration of the free-wake nodes.
+    max_wake_speed : float
+        Largest admissible speed of a free node relative to the body, in units of U; a
+        faster node stops the run with ``VLMDivergenceError`` (a blow-up detector).
+    """
+
+    shed_core: float = 1.0
+    core_growth: float = 1.0
+    bound_core: float = SHEET_BOUND_CORE
+    launch_fraction: float = 1.0
+    clearance: float = 1.0
+    rollup_length: float = 2.0
+    kutta: str = "lagged"
+    convection: str = "heun"
+    max_wake_speed: float = 10.0
+
+    def __post_init__(self):
+        _checks.real("shed_core", self.shed_core, 0.0, 1.0, low_open=True)  # a fraction of the core
+        _checks.real("core_growth", self.core_growth, 0.0, 1e3, low_open=True, high_open=True)
+        _checks.real("bound_core", self.bound_core, 0.0, 1.0)  # a fraction of the core
+        _checks.real("launch_fraction", self.launch_fraction, 0.0, 2.0, low_open=True, high_open=True)
+        _checks.real("clearance", self.clearance, 0.0, 100.0, high_open=True)
+        _checks.real("rollup_length", self.rollup_length, 0.0, 1e3, low_open=True, high_open=True)
+        _checks.choice("kutta", self.kutta, ("lagged", "implicit"))
+        _checks.choice("convection", self.convection, ("heun", "euler"))
+        _checks.real("max_wake_speed", self.max_wake_speed, 0.0, 1e6, low_open=True, high_open=True)
+
+
+@dataclass(frozen=True)
 class SolverOptions:
     """Numerical settings of the vortex-lattice solver (all lengths relative to the wing).
+
+    The few a user turns are fields here; the separated-flow scheme's own lengths and
+    choices are in ``scheme`` (:class:`NumericalScheme`).  :meth:`replace` changes either
+    kind by name.
 
     Attributes
     ----------
@@ -30,33 +119,8 @@ class SolverOptions:
         default step: half a row chord).  The separated loads fall with it (docs/method.md,
         "Convergence"); a smaller core also leaves more of the high-sideslip coning runs of
         the wing-rock tables unsettled.
-    shed_core : float
-        Core radius of vorticity when it is shed, as a fraction of ``core``, in (0, 1].  The
-        core then grows with the vorticity's age, its square linearly as a diffusing
-        Lamb-Oseen vortex's (r_c^2 = r_0^2 + 4 alpha nu t), to ``core`` after ``core_growth``
-        chords of travel, and stays there.  1 (default): one core for all free vorticity.
-    bound_core : float
-        Core radius with which the wing's bound segments act on free nodes, as a fraction of
-        ``core``, in [0, 1].  A bound segment stands for the vorticity of a strip one panel
-        wide; the default, 1/sqrt(3) (``SHEET_BOUND_CORE``), gives with the default step and
-        core a radius of row_chord / sqrt(12), the strip's root-mean-square half-width.  0 is
-        the singular law (as the bound lattice acts on its own collocation points), 1 the
-        free core.  The separated loads rise with it on a given lattice and all three
-        converge to one value as the lattice is refined, 0 from below and 1 from above
-        (their gap falls as the row spacing); the default is the nearest to that value from
-        10 rows on (docs/method.md, "Status of the separated solution").  The launch velocity on the
-        edge always uses ``core`` (``UnsteadyVLM._launch``).
-    core_growth : float
-        Chords of travel over which the core grows from ``shed_core`` x ``core`` to ``core``
-        (ages are counted in nominal steps).
-    launch_fraction : float
-        Leading-edge shedding: the newest free row lies at edge + launch_fraction dt u, u the
-        full local velocity on the edge (kinematic, bound and wake-induced, relative to the
-        body), so the newest ring spans the vorticity shed during the step (1, default) and
-        leaves the edge in the direction the flow takes.  Trailing and side edges use
-        Ansari's rule (``TRAILING_FRACTION``).
-    convection : {"heun", "euler"}
-        Time integration of the free-wake nodes.
+    wake_length : float
+        Chords of travel a shed row is kept; older rows are dropped (the far wake).
     precision : {"double", "mixed"}
         Arithmetic of the free vorticity's velocity sums (convection, launch, and the wake's
         velocity at the collocation and load points), the bulk of a refined run's cost.
@@ -75,62 +139,43 @@ class SolverOptions:
         agree with the full sums to round-off and are exactly symmetric).  False: always sum
         every node, so that round-off can seed an asymmetric flow, as in a physical
         symmetry-breaking study.
-    wake_length : float
-        Chords of travel a shed row is kept; older rows are dropped (the far wake).
-    rollup_length : float
-        Chords of travel over which a shed row moves with the local velocity (free-wake
-        roll-up); older rows move with the air, a frozen far wake (docs/method.md, "Far
-        wake").
-    max_wake_speed : float
-        Largest admissible speed of a free node relative to the body, in units of U.
-    kutta : {"lagged", "implicit"}
-        Kutta condition at the shedding edges: the newest wake ring carries its parent's
-        circulation of the previous step (lagged, as Katz & Plotkin's Program 16; the edge
-        holds the circulation shed in the step as bound vorticity) or of this step
-        (implicit, solved together with the wing).  Lagged is the default: its impulsive
-        start extrapolates to Wagner's function (tests/test_vlm_reference.py), the implicit
-        one does not.
-    clearance : float
-        Smallest height of a convected free node over the planform, in core radii (its own
-        row's): a node that comes closer is lifted back (nodes that cross the wing are
-        reflected whatever the value; newly launched nodes are only reflected).  0 turns it
-        off (docs/method.md, "The clearance layer").
+    scheme : NumericalScheme
+        The separated-flow scheme's lengths and choices (default: the validated ones).
     """
 
     time_step: float | None = None
     core: float = 0.5
-    shed_core: float = 1.0
-    bound_core: float = SHEET_BOUND_CORE
-    core_growth: float = 1.0
-    launch_fraction: float = 1.0
-    convection: str = "heun"
+    wake_length: float = 4.0
     precision: str = "double"
     mirror: bool = True
-    wake_length: float = 4.0
-    rollup_length: float = 2.0
-    max_wake_speed: float = 10.0
-    kutta: str = "lagged"
-    clearance: float = 1.0
+    scheme: NumericalScheme = NumericalScheme()
 
     def __post_init__(self):
-        def number(name, low, high, closed_low=False, closed_high=False):
-            _checks.real(name, getattr(self, name), low, high, low_open=not closed_low, high_open=not closed_high)
-
         if self.time_step is not None:
-            number("time_step", 0.0, 10.0)
-        number("core", 0.0, 100.0, closed_low=True)
-        number("core_growth", 0.0, 1e3)
-        number("shed_core", 0.0, 1.0, closed_high=True)  # a fraction of core
-        number("bound_core", 0.0, 1.0, closed_low=True, closed_high=True)  # a fraction of core
-        number("launch_fraction", 0.0, 2.0)
-        number("wake_length", 0.0, 1e3)
-        number("rollup_length", 0.0, 1e3)
-        number("max_wake_speed", 0.0, 1e6)
-        number("clearance", 0.0, 100.0, closed_low=True)
-        _checks.choice("kutta", self.kutta, ("lagged", "implicit"))
-        _checks.flag("mirror", self.mirror)
+            _checks.real("time_step", self.time_step, 0.0, 10.0, low_open=True, high_open=True)
+        _checks.real("core", self.core, 0.0, 100.0, high_open=True)
+        _checks.real("wake_length", self.wake_length, 0.0, 1e3, low_open=True, high_open=True)
         _checks.choice("precision", self.precision, ("double", "mixed"))
-        _checks.choice("convection", self.convection, ("heun", "euler"))
+        _checks.flag("mirror", self.mirror)
+        if not isinstance(self.scheme, NumericalScheme):
+            raise TypeError(f"scheme must be a vlm.NumericalScheme, got {self.scheme!r} ({type(self.scheme).__name__})")
+
+    def replace(self, **changes) -> "SolverOptions":
+        """A copy with ``changes``, each a field of :class:`SolverOptions` or of
+        :class:`NumericalScheme` by name (``options.replace(core=0.4, bound_core=0.0)``)."""
+        mine = {f.name for f in dataclasses.fields(self)}
+        theirs = {f.name for f in dataclasses.fields(NumericalScheme)}
+        unknown = sorted(set(changes) - mine - theirs)
+        if unknown:
+            close = difflib.get_close_matches(unknown[0], sorted(mine | theirs), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else f"; expected one of {sorted(mine | theirs)}"
+            raise TypeError(f"SolverOptions.replace() got an unexpected keyword argument {unknown[0]!r}{hint}")
+        own = {k: v for k, v in changes.items() if k in mine}
+        scheme = own.pop("scheme", self.scheme)
+        if not isinstance(scheme, NumericalScheme):
+            raise TypeError(f"scheme must be a vlm.NumericalScheme, got {scheme!r} ({type(scheme).__name__})")
+        scheme = dataclasses.replace(scheme, **{k: v for k, v in changes.items() if k in theirs})
+        return dataclasses.replace(self, scheme=scheme, **own)
 
     def chords_per_step(self, wing: Wing) -> float:
         return self.time_step if self.time_step is not None else wing.row_chord / wing.root_chord

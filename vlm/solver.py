@@ -137,7 +137,7 @@ class UnsteadyVLM(SolverDiagnostics):
         self.max_rows, self.rollup_rows = grid.kept_rows, grid.rollup_rows
 
         # Constant bound-lattice operators and separation-line data.
-        self._lagged = options.kutta == "lagged"
+        self._lagged = options.scheme.kutta == "lagged"
         self._single = options.precision == "mixed"
         self._ops = ops = bound_operators(lat, self._lagged)
         self._sep = separation_line(lat)
@@ -317,7 +317,7 @@ class UnsteadyVLM(SolverDiagnostics):
             return
         e = np.ascontiguousarray(edge[le])
         u_kin = -(v_b + _cross(omega_b, e))
-        step = self.options.launch_fraction * dt
+        step = self.options.scheme.launch_fraction * dt
         wake[1, le] = e + step * u_kin  # first guess
         tol = LAUNCH_TOLERANCE * speed * dt
         # Only the segments that end on node row 1 move during the iteration: the rest of the
@@ -374,7 +374,7 @@ class UnsteadyVLM(SolverDiagnostics):
             v_old, w_old = self._last_kinematics
             pts0 = b.wake[1 : m + 1].reshape(-1, 3).copy()
             u1 = self._free_velocity(b.wake, m, v_old, w_old, b.vel)
-            if opt.convection == "heun":
+            if opt.scheme.convection == "heun":
                 b.wake_scratch[: m + 1] = b.wake[: m + 1]
                 b.wake_scratch[1 : m + 1] = (pts0 + dt * u1).reshape(m, -1, 3)
                 u2 = self._free_velocity(b.wake_scratch, m, v_b, omega_b, b.vel2)
@@ -382,8 +382,9 @@ class UnsteadyVLM(SolverDiagnostics):
             else:
                 step_vel = u1
             max_speed = float(np.sqrt(np.max(np.sum(step_vel**2, axis=1)))) / speed
-            if not np.isfinite(max_speed) or max_speed > opt.max_wake_speed:
-                raise VLMDivergenceError(n, "wake node speed", f"max |u| = {max_speed:.3g} U > {opt.max_wake_speed} U")
+            if not np.isfinite(max_speed) or max_speed > opt.scheme.max_wake_speed:
+                raise VLMDivergenceError(n, "wake node speed",
+                                         f"max |u| = {max_speed:.3g} U > {opt.scheme.max_wake_speed} U")
             new = pts0 + dt * step_vel
             penetrations = self._keep_off_wing(pts0, new, self._free_node_core)
             b.wake[1 : m + 1] = new.reshape(m, -1, 3)
@@ -464,7 +465,7 @@ class UnsteadyVLM(SolverDiagnostics):
         between them produces spurious loads.
         """
         z0, z1 = old[:, 2], new[:, 2]
-        clearance = self.options.clearance * core[: old.shape[0]]
+        clearance = self.options.scheme.clearance * core[: old.shape[0]]
         near = (z0 * z1 < 0.0) | (np.abs(z1) < clearance)
         if not np.any(near):
             return 0
