@@ -31,13 +31,20 @@ def is_flight_mode(mode) -> bool:
     return not mode.name.startswith(("neutral", "quaternion"))
 
 
+#: The trim variables that are not angles: name -> the unit suffix of their record key.
+_NOT_ANGLES = {"speed": "m_s", "spin_rate": "rad_s", "radius": "m", "descent_rate": "m_s",
+               "sigma_dot_hat": "b_2U", "psi_dot_hat": "b_2U", "phi_dot_hat": "b_2U"}
+
+
 def trim_variables_record(trim) -> dict:
-    """The trim's named unknowns with units in the keys (angles in deg, speed in m/s)."""
+    """The trim's named unknowns with units in the keys: angles and inputs in deg
+    (``theta_deg``), the rest in their own units (``speed_m_s``, a spin's ``spin_rate_rad_s``,
+    ``radius_m``, ``descent_rate_m_s`` and reduced rates ``psi_dot_hat_b_2U``)."""
     out = {}
     for k, v in trim.variables.items():
-        if k == "speed":
-            out["speed_m_s"] = float(v)
-        else:  # every other variable is an angle or an input in rad
+        if k in _NOT_ANGLES:
+            out[f"{k}_{_NOT_ANGLES[k]}"] = float(v)
+        else:  # an angle or an input, rad
             out[f"{k}_deg"] = math.degrees(float(v))
     return out
 

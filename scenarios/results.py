@@ -108,6 +108,19 @@ DERIVATIVE_COLUMNS = (("CL", "alpha"), ("CD", "alpha"), ("Cm", "alpha"), ("Cl", 
                       ("Cl", "p"), ("Cn", "p"), ("CL", "q"), ("Cm", "q"), ("Cl", "r"), ("Cn", "r"))
 #: Slender-wing theory's roll damping of a delta, -pi A / 32 per p b/2V (Ribner), for AR 1.
 CL_P_SLENDER = -np.pi / 32.0
+#: The step study of the VLM derivatives: its cases (rows, separation, sigma deg), its steps
+#: (alpha and beta step deg, rate step b/2V; the command line's default second) and the
+#: derivatives it reports, (coefficient, variable).
+DERIVATIVE_STEP_CASES = ((5, False, 20.0), (5, True, 30.0), (vlm.DEFAULT_ROWS, True, 20.0))
+DERIVATIVE_STEPS = ((0.25, 0.0025), (0.5, 0.005), (1.0, 0.01), (2.0, 0.02))
+DERIVATIVE_STEP_COLUMNS = (("CL", "alpha"), ("Cm", "alpha"), ("Cl", "beta"), ("Cn", "beta"), ("Cl", "p"),
+                           ("Cm", "q"), ("Cn", "r"))
+#: The default aircraft on the separated tables of ``DERIVATIVE_SEPARATED``: the incidences
+#: (deg) of its steady spins (ailerons neutral) and turns at ``TURN_RATE`` (rad/s, to the
+#: right), and of the tables' neutral point (inside the grid, where it is not one-sided).
+SPIN_SIGMA_DEG = (20.0, 25.0, 30.0)
+TURN_RATE = 0.5
+NEUTRAL_POINT_SIGMA_DEG = (17.5, 20.0, 22.5, 25.0, 27.5, 30.0, 32.5)
 
 
 #: The scenarios whose summaries the results report: (name, module, summary file); each has an
@@ -240,10 +253,11 @@ def run(args) -> dict:
         points = gather(futures, not args.no_progress, "steady runs")
         rates = _rate_terms(args, pool)
         derivatives = _derivatives(args, pool) if args.derivative_rows else None
+        spins = _spins(args, pool) if args.derivative_rows else None
     n_momentum = len(MOMENTUM_SIGMA_DEG) * len(args.rows)
     momentum = sorted(points[:n_momentum], key=lambda p: (p["sigma_deg"], p["rows"]))
     results = {"attached": [], "separated": [], "sensitivity": [], "momentum": momentum, "rate_terms": rates,
-               "derivatives": derivatives}
+               "derivatives": derivatives, "spins": spins}
     for (kind, _), point in zip(jobs, points[n_momentum:]):
         results[kind].append(point)
     summary = {"code_version": code_version(), "command": _command(args),
@@ -294,15 +308,58 @@ def _derivatives(args, pool) -> dict:
                          "Cl_p": d.derivative("Cl", "p")})
     sep = DERIVATIVE_SEPARATED
     wing, sigma = vlm.delta_wing(rows=sep["rows"]), np.radians(sep["sigma_deg"])
-    tables = build_tables(wing, np.radians(sep["table_sigma_deg"]), np.radians(sep["table_psi_deg"]), pool,
-                          cache_dir=args.cache_dir or default_cache_dir(), progress=not args.no_progress)
+    tables = _separated_tables(args, pool)
     routes = {}
     for name, d in (("VLM", fs.derivatives_from_vlm(wing, sigma, executor=pool)),
                     ("tables", fs.derivatives_from_model(tables, sigma))):
         c = d.coefficients()
         routes[name] = {**{k: c[k] for k in ("CL", "CD", "Cm")},
                         **{f"{k}_{v}": d.derivative(k, v) for k, v in DERIVATIVE_COLUMNS}, "x_np": d.neutral_point}
-    return {"attached": attached, **sep, "separated": routes}
+    steps = []
+    for rows, separation, sigma_deg in DERIVATIVE_STEP_CASES:
+        for angle_step_deg, rate_step in DERIVATIVE_STEPS:
+            d = fs.derivatives_from_vlm(vlm.delta_wing(rows=rows), np.radians(sigma_deg), separation=separation,
+                                        angle_step=np.radians(angle_step_deg), rate_step=rate_step, executor=pool)
+            steps.append({"rows": rows, "separation": separation, "sigma_deg": sigma_deg,
+                          "angle_step_deg": angle_step_deg, "rate_step": rate_step,
+                          **{f"{k}_{v}": d.derivative(k, v) for k, v in DERIVATIVE_STEP_COLUMNS}})
+    neutral = [{"sigma_deg": s, "x_np": fs.derivatives_from_model(tables, np.radians(s)).neutral_point}
+               for s in NEUTRAL_POINT_SIGMA_DEG if sep["table_sigma_deg"][0] < s < sep["table_sigma_deg"][-1]]
+    return {"attached": attached, **sep, "separated": routes, "steps": steps, "neutral_points": neutral}
+
+
+def _separated_tables(args, pool):
+    """The separated tables of ``DERIVATIVE_SEPARATED`` (the flight command line's grid),
+    through the run cache."""
+    sep = DERIVATIVE_SEPARATED
+    return build_tables(vlm.delta_wing(rows=sep["rows"]), np.radians(sep["table_sigma_deg"]),
+                        np.radians(sep["table_psi_deg"]), pool, cache_dir=args.cache_dir or default_cache_dir(),
+                        progress=not args.no_progress)
+
+
+def _spins(args, pool) -> dict:
+    """The default aircraft on the separated tables at each ``SPIN_SIGMA_DEG``: its steady spin
+    to the right with the ailerons neutral (``flightsim.trim_spin``), and its steady turn at
+    ``TURN_RATE`` with the ailerons solved, each with its modes in axes turning with it."""
+    import flightsim as fs
+    from flightsim.records import is_flight_mode, mode_record, trim_variables_record
+
+    aircraft = fs.default_aircraft()
+    system = fs.FlightSystem(fs.FreeFlight(aircraft), fs.TableAero(_separated_tables(args, pool), aircraft))
+
+    def record(trim) -> dict:
+        rec = {"success": bool(trim.success), "message": trim.message, "residual": float(trim.residual),
+               "variables": trim_variables_record(trim)}
+        if trim.success:
+            rec["modes"] = [mode_record(m) for m in fs.linearize(system, trim).modes if is_flight_mode(m)]
+        return rec
+
+    grid = DERIVATIVE_SEPARATED["table_sigma_deg"]
+    points = [{"sigma_deg": s, "spin": record(fs.trim_spin(system, sigma=np.radians(s))),
+               "turn": record(fs.trim_spin(system, sigma=np.radians(s), coning_rate=TURN_RATE))}
+              for s in SPIN_SIGMA_DEG if grid[0] < s < grid[-1]]
+    return {"aircraft": aircraft.name, "cg_x_over_c": aircraft.cg, "rows": DERIVATIVE_SEPARATED["rows"],
+            "turn_rate_rad_s": TURN_RATE, "points": points}
 
 
 #: The options that change the results, which the document's command line shows when they

@@ -33,6 +33,8 @@ def markdown(summary: dict) -> str:
         lines += _breakdown_section(summary["breakdown"])
     if summary.get("stability"):
         lines += _stability_section(summary["stability"])
+    if summary.get("spins"):
+        lines += _spin_section(summary["spins"])
     if summary.get("wing_rock"):
         lines += _wing_rock_section(summary["wing_rock"])
     if summary.get("derivatives"):
@@ -243,6 +245,35 @@ def _stability_section(summary) -> list:
     return out
 
 
+def _spin_section(s) -> list:
+    out = ["## Flight: steady spins and turns", "",
+           f"{s['aircraft']} (centre of mass {s['cg_x_over_c']:g} c) on the separated tables of the derivatives "
+           f"below ({s['rows']} rows), `flightsim.trim_spin`: the steady spin to the right with the ailerons "
+           f"neutral, and the steady turn at Omega = {s['turn_rate_rad_s']:g} rad/s with the ailerons solved; "
+           "the largest growth rate Re lambda (1/s) of the modes in axes turning with it, and that mode.", "",
+           "| sigma (deg) | trim | V (m/s) | Omega (rad/s) | R (m) | descent (m/s) | bank (deg) | delta_e (deg) "
+           "| delta_a (deg) | least stable mode |",
+           "|---:|---|---:|---:|---:|---:|---:|---:|---:|---|"]
+    failures = []
+    for p in s["points"]:
+        for kind in ("spin", "turn"):
+            r = p[kind]
+            if not r["success"]:
+                out.append(f"| {p['sigma_deg']:g} | {kind} | none | | | | | | | |")
+                failures.append(f"- {p['sigma_deg']:g} deg, {kind}: {r['message'].removeprefix('spin trim failed: ')}.")
+                continue
+            v = r["variables"]
+            worst = max(r["modes"], key=lambda m: m["eigenvalue_real_1_s"])
+            imag = f" +- {abs(worst['eigenvalue_imag_1_s']):.2f}i" if worst["eigenvalue_imag_1_s"] else ""
+            out.append(f"| {p['sigma_deg']:g} | {kind} | {v['speed_m_s']:.2f} | {v['spin_rate_rad_s']:.3f} "
+                       f"| {v['radius_m']:.1f} | {v['descent_rate_m_s']:.2f} | {v['phi_deg']:+.1f} "
+                       f"| {v['delta_e_deg']:+.1f} | {v['delta_a_deg']:+.1f} "
+                       f"| {worst['name']}, {worst['eigenvalue_real_1_s']:+.2f}{imag} |")
+    if failures:
+        out += ["", "Where no equilibrium was found, the trim's message:", "", *failures]
+    return out + [""]
+
+
 def _wing_rock_section(summaries) -> list:
     out = ["## Wing rock", "",
            "The free-to-roll rig (`python -m scenarios.wing_rock --preset levin-katz`): each wing released at rest "
@@ -298,5 +329,19 @@ def _derivatives_section(d, ref) -> list:
             "| route | " + " | ".join(cols) + " |", "|---|" + "---:|" * len(cols)]
     for name, r in routes.items():
         out.append(f"| {name} | " + " | ".join(f"{r[k]:.4g}" for k in cols) + " |")
+    if d.get("neutral_points"):
+        out += ["", "The neutral point of those tables (the wing alone, x / c aft of the apex), against sigma:", "",
+                "| sigma (deg) | " + " | ".join(f"{p['sigma_deg']:g}" for p in d["neutral_points"]) + " |",
+                "|---|" + "---:|" * len(d["neutral_points"]),
+                "| x_np / c | " + " | ".join(f"{p['x_np']:.3f}" for p in d["neutral_points"]) + " |"]
+    if d.get("steps"):
+        cols = [k for k in d["steps"][0] if k[:2] in ("CL", "Cm", "Cl", "Cn")]
+        out += ["", "The finite-difference steps of the VLM route (`angle_step`, `rate_step`; the default is "
+                "0.5 deg and 0.005): the derivatives with each step, stability axes, AVL's scaling.", "",
+                "| case | steps (deg, b/2V) | " + " | ".join(cols) + " |", "|---|---|" + "---:|" * len(cols)]
+        for p in d["steps"]:
+            case = f"{p['rows']} rows, {'separated' if p['separation'] else 'attached'}, {p['sigma_deg']:g} deg"
+            out.append(f"| {case} | {p['angle_step_deg']:g}, {p['rate_step']:g} | "
+                       + " | ".join(f"{p[k]:.5g}" for k in cols) + " |")
     return out + [""]
 

@@ -6,6 +6,7 @@ import json
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import vlm
@@ -25,14 +26,19 @@ def test_results_table_reports_each_lattice_and_judges_the_targets(tmp_path):
             "--sensitivity-sigma-deg", "20", "--travel", "4", "--window", "1", "--paper-summary", "none",
             "--breakdown-summary", "none", "--stability-summary", "none", "--wing-rock-folder", "none", "--rate-rows", "3",
             "--derivative-rows", "3", "5", "--cache-dir", str(tmp_path / "runs"), "--no-progress", "--workers", "1"]
-    original, separated = results.SENSITIVITY, results.DERIVATIVE_SEPARATED
-    results.SENSITIVITY = original[:2]  # the core at 0.5 and 1.5 times its default
-    results.DERIVATIVE_SEPARATED = {"sigma_deg": 20.0, "rows": 3, "table_sigma_deg": (15.0, 20.0, 25.0),
-                                    "table_psi_deg": (0.0, 5.0)}
+    reduced = {"SENSITIVITY": results.SENSITIVITY[:2],  # the core at 0.5 and 1.5 times its default
+               "DERIVATIVE_SEPARATED": {"sigma_deg": 20.0, "rows": 3, "table_sigma_deg": (15.0, 20.0, 25.0),
+                                        "table_psi_deg": (0.0, 5.0)},
+               "DERIVATIVE_STEP_CASES": ((3, False, 20.0),), "DERIVATIVE_STEPS": ((0.5, 0.005), (1.0, 0.01)),
+               "SPIN_SIGMA_DEG": (20.0,)}
+    original = {k: getattr(results, k) for k in reduced}
+    for k, v in reduced.items():
+        setattr(results, k, v)
     try:
         assert results.main(argv) == 0
     finally:
-        results.SENSITIVITY, results.DERIVATIVE_SEPARATED = original, separated
+        for k, v in original.items():
+            setattr(results, k, v)
     text, data = out.read_text(), json.loads((tmp_path / "results.json").read_text())
     assert text.startswith("# Measured results")
     assert "`python -m scenarios.results --rows 3 4 10 --sigma-deg 20" in text and "--paper-summary none" in text
@@ -59,6 +65,50 @@ def test_results_table_reports_each_lattice_and_judges_the_targets(tmp_path):
     assert routes["tables"]["CL_alpha"] == pytest.approx(routes["VLM"]["CL_alpha"], rel=0.05)
     assert routes["tables"]["x_np"] == pytest.approx(routes["VLM"]["x_np"], abs=0.02)
     assert "## Stability derivatives" in text and f"| {att[1]['CL_alpha']:.4f} |" in text
+    steps = data["derivatives"]["steps"]  # attached: the step's error is second order, far below the values
+    assert [p["angle_step_deg"] for p in steps] == [0.5, 1.0]
+    assert steps[1]["CL_alpha"] == pytest.approx(steps[0]["CL_alpha"], rel=2e-3)
+    assert f"| 3 rows, attached, 20 deg | 0.5, 0.005 | {steps[0]['CL_alpha']:.5g} |" in text
+    (x_np,) = [p["x_np"] for p in data["derivatives"]["neutral_points"] if p["sigma_deg"] == 20.0]
+    assert x_np == pytest.approx(routes["tables"]["x_np"], abs=1e-12)  # the same tables, the same point
+    # the 3-row tables' centre of pressure lies ahead of the default aircraft's centre of mass:
+    # no trim, and the document quotes why
+    (spin,) = data["spins"]["points"]
+    spins = text.split("## Flight: steady spins and turns")[1].split("## ")[0]
+    for kind in ("spin", "turn"):
+        assert not spin[kind]["success"] and f"| 20 | {kind} | none |" in spins
+        assert spin[kind]["message"].removeprefix("spin trim failed: ") in spins
+
+
+def test_spin_section_reports_a_steady_turn():
+    """The spin section's row of a real steady turn (the default aircraft ballasted for 0.60 c on
+    attached 3-row tables, where it trims): the turn's own numbers, which obey the helix,
+    Omega R = V cos gamma."""
+    import aero
+    import flightsim as fs
+    from flightsim.records import mode_record, trim_variables_record
+    from scenarios.results_markdown import _spin_section
+
+    tables = aero.build_tables(vlm.delta_wing(rows=3), np.radians([15.0, 20.0, 25.0, 30.0, 35.0]),
+                               np.radians([0.0, 5.0, 10.0]), aero.SerialExecutor(), separation=False, progress=False)
+    aircraft = fs.default_aircraft(cg=0.60)
+    system = fs.FlightSystem(fs.FreeFlight(aircraft), fs.TableAero(tables, aircraft))
+    turn = fs.trim_spin(system, sigma=np.radians(25.0), coning_rate=0.5)
+    assert turn.success, turn.message
+    v = trim_variables_record(turn)
+    assert v["spin_rate_rad_s"] == pytest.approx(0.5) and v["phi_deg"] == pytest.approx(np.degrees(turn.variables["phi"]))
+    assert v["radius_m"] * v["spin_rate_rad_s"] == pytest.approx(v["speed_m_s"] * np.cos(np.radians(v["gamma_deg"])),
+                                                                 rel=1e-6)
+    modes = [mode_record(m) for m in fs.linearize(system, turn).modes]
+    record = {"success": True, "message": turn.message, "residual": turn.residual, "variables": v, "modes": modes}
+    summary = {"aircraft": aircraft.name, "cg_x_over_c": aircraft.cg, "rows": 3, "turn_rate_rad_s": 0.5,
+               "points": [{"sigma_deg": 25.0, "spin": record, "turn": record}]}
+    text = "\n".join(_spin_section(summary))
+    worst = max(modes, key=lambda m: m["eigenvalue_real_1_s"])
+    assert (f"| 25 | turn | {v['speed_m_s']:.2f} | 0.500 | {v['radius_m']:.1f} | {v['descent_rate_m_s']:.2f} "
+            f"| {v['phi_deg']:+.1f} |") in text
+    assert f"{worst['name']}, {worst['eigenvalue_real_1_s']:+.2f}" in text
+    assert "no equilibrium" not in text
 
 
 def test_bad_arguments_exit_2_before_any_run(tmp_path, capsys):
@@ -81,6 +131,7 @@ def test_committed_results_table_is_the_generated_one_with_the_default_command()
     assert first.startswith("Generated by `python -m scenarios.results` (code version")
     for section in ("## Attached flow", "## Separated steady loads", "## Sensitivity to the numerical lengths",
                     "## Rate terms against the lattice", "## Momentum check", "## The paper's validation", "## Where the model breaks down",
-                    "## Flight: trim and modes of the default aircraft", "## Wing rock", "## Stability derivatives"):
+                    "## Flight: trim and modes of the default aircraft", "## Flight: steady spins and turns",
+                    "## Wing rock", "## Stability derivatives"):
         assert section in text
     assert f"| 20 | {vlm.DEFAULT_ROWS} |" in text
