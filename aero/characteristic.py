@@ -51,13 +51,13 @@ MAX_CONING_RATE = 0.5
 #: Fewest time steps per oscillation cycle (the Fourier sums resolve the first harmonic with
 #: 3; 8 keeps the motion itself reasonably sampled).
 MIN_STEPS_PER_CYCLE = 8
-#: Start-up transient of oscillation runs with separation, chords (measured; docs/tables.md,
-#: "Chosen motion parameters": from 8 chords the terms are within 0.5 % of their largest
-#: value, far inside their uncertainty from the lattice).
+#: Start-up transient of oscillation runs with separation, chords: long enough that a longer
+#: one moves the terms far less than their uncertainty from the lattice (docs/tables.md,
+#: "Transient"; docs/results.md, "Characteristic-motion parameters").
 SEPARATED_TRANSIENT = 8.0
 #: Start-up transient of attached-flow runs beyond the wake length, chords: the far wake is
 #: dropped after ``SolverOptions.wake_length`` chords, so the attached solution forgets the
-#: impulsive start then (measured: periodic to roundoff from there; docs/tables.md).
+#: impulsive start then (docs/tables.md, "Transient").
 ATTACHED_TRANSIENT_MARGIN = 1.0
 
 
@@ -77,9 +77,8 @@ class CharacteristicMotions:
         the slope taken against the steady run, as the paper's run count (36 = 9 points x 4
         motions) implies.  0.05 is a third of the paper's largest rate (0.15, over which it
         reports linear responses), small enough that the one-sided difference's curvature
-        error is a few per cent (attached flow, 25 deg: the CN slope from 0.025 / 0.05 / 0.1 is
-        0.069 / 0.067 / 0.063, Cl 0.157 / 0.157 / 0.159), and large enough that the coning
-        increment (0.05 x slope) stands well above the steady-state tolerance.  Give several
+        error is small (docs/results.md, "Characteristic-motion parameters"), and large enough
+        that the coning increment (0.05 x slope) stands well above the steady-state tolerance.  Give several
         rates for a least-squares fit through them and the steady point, with its linearity
         (R^2, residual) in the diagnostics.
     pitch_amplitude, roll_amplitude : float
@@ -91,15 +90,13 @@ class CharacteristicMotions:
         Reduced frequencies k = omega b / 2U (b the span), > 0.  Each is moved to the nearest k
         whose period is a whole number of time steps, so that the Fourier sums over one period
         are exact quadratures (:func:`plan_runs` records the k used).  Default 0.2 (omega c/2U =
-        0.4 on the paper's AR 1 wing): slow enough for the quasi-steady form of Eq. (1) (the
-        in-phase slope stays within a few per cent of the static slope in attached flow),
-        while a cycle (pi b / (k c) = 7.9 chords, 39 steps at c/5) keeps a run of transient
+        0.4 on the paper's AR 1 wing): slow enough for the quasi-steady form of Eq. (1)
+        (docs/results.md, "Characteristic-motion parameters"), while a cycle (pi b / (k c) = 7.9 chords, 39 steps at c/5) keeps a run of transient
         plus two cycles short.
     transient : float or None
-        Chords travelled before the first analysed cycle of an oscillation run.  None: 12
-        chords with separation (the slowest term, Cl_psidot at 30 deg, psi 5 deg, is 0.5 %
-        off after 8 chords and 2e-5 after 12; docs/tables.md), the wake length plus one
-        chord without.
+        Chords travelled before the first analysed cycle of an oscillation run.  None:
+        ``SEPARATED_TRANSIENT`` (8 chords) with separation, the wake length plus one chord
+        (``ATTACHED_TRANSIENT_MARGIN``) without (docs/tables.md, "Transient").
     cycles : int
         Cycles analysed after the transient (>= 2): the terms come from the last one, and the
         change from the one before is the convergence check.

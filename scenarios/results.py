@@ -28,8 +28,14 @@ by default) instead of copying numbers.  Sections:
    80 deg deltas (``python -m scenarios.wing_rock --preset levin-katz``, run here unless
    ``--wing-rock-folder`` names its output);
 10. stability derivatives (``flightsim.derivatives_from_vlm`` / ``derivatives_from_model``):
-    the attached lift slope and roll damping against the lattice, and the default wing's
-    derivatives in separated flow by both routes.
+    the attached lift slope and roll damping against the lattice, the default wing's
+    derivatives in separated flow by both routes, the tables' neutral point against sigma and
+    the VLM route's finite-difference steps;
+11. the default aircraft's steady spins and turns on the separated tables
+    (``flightsim.trim_spin``);
+12. the characteristic motions' parameters (amplitude, frequency, coning rate, transient),
+    each varied alone at one grid point: how far the Eq. (1) rate terms move
+    (``--no-motion-study`` skips it).
 
 Each section ends with its targets and whether they are met.  References: lifting-surface
 theory's CL_alpha 1.293 per rad and x_cp 0.6165 c for AR 1 (the values Polhamus, NASA TN
@@ -115,6 +121,22 @@ DERIVATIVE_STEP_CASES = ((5, False, 20.0), (5, True, 30.0), (vlm.DEFAULT_ROWS, T
 DERIVATIVE_STEPS = ((0.25, 0.0025), (0.5, 0.005), (1.0, 0.01), (2.0, 0.02))
 DERIVATIVE_STEP_COLUMNS = (("CL", "alpha"), ("Cm", "alpha"), ("Cl", "beta"), ("Cn", "beta"), ("Cl", "p"),
                            ("Cm", "q"), ("Cn", "r"))
+#: The characteristic motions' parameters, each varied alone from its default at one grid
+#: point (sigma, psi deg), on the default lattice with separation and on the paper's attached
+#: (``MOTION_LATTICES``): (label, ``aero.CharacteristicMotions`` keywords), and the rate terms
+#: reported, (motion, coefficient).
+MOTION_POINT_DEG = (25.0, 5.0)
+MOTION_LATTICES = ((True, vlm.DEFAULT_ROWS), (False, vlm.PAPER_ROWS))  # (separation, rows)
+MOTION_VARIANTS = (
+    ("amplitudes 0.5 deg", {"pitch_amplitude": float(np.radians(0.5)), "roll_amplitude": float(np.radians(0.5))}),
+    ("amplitudes 1.9 deg", {"pitch_amplitude": float(np.radians(1.9)), "roll_amplitude": float(np.radians(1.9))}),
+    ("frequencies k = 0.1", {"pitch_frequency": 0.1, "roll_frequency": 0.1}),
+    ("coning rate 0.025", {"coning_rates": (0.025,)}),
+    ("coning rate 0.1", {"coning_rates": (0.1,)}),
+    ("transient 16 chords", {"transient": 16.0}),
+)
+MOTION_TERMS = (("sigma_dot", "CN"), ("sigma_dot", "Cm"), ("psi_dot", "Cl"), ("psi_dot", "Cn"), ("phi_dot", "CN"),
+                ("phi_dot", "Cl"))
 #: The default aircraft on the separated tables of ``DERIVATIVE_SEPARATED``: the incidences
 #: (deg) of its steady spins (ailerons neutral) and turns at ``TURN_RATE`` (rad/s, to the
 #: right), and of the tables' neutral point (inside the grid, where it is not one-sided).
@@ -196,6 +218,7 @@ def _parser():
     p.add_argument("--derivative-rows", type=int, nargs="*", default=list(DERIVATIVE_ROWS),
                    help="lattices of the attached derivatives' convergence, increasing rows (default "
                         f"{' '.join(map(str, DERIVATIVE_ROWS))}; none: skip the derivatives section)")
+    p.add_argument("--no-motion-study", action="store_true", help="skip the characteristic motions' parameter study")
     p.add_argument("--cache-dir", type=Path, default=None,
                    help="VLM run cache of the tables built here (default $HIALPHA_CACHE or ~/.cache/hialpha/runs)")
     for name, _, file in SUMMARIES:
@@ -254,10 +277,11 @@ def run(args) -> dict:
         rates = _rate_terms(args, pool)
         derivatives = _derivatives(args, pool) if args.derivative_rows else None
         spins = _spins(args, pool) if args.derivative_rows else None
+        motions = None if args.no_motion_study else _motion_parameters(args, pool)
     n_momentum = len(MOMENTUM_SIGMA_DEG) * len(args.rows)
     momentum = sorted(points[:n_momentum], key=lambda p: (p["sigma_deg"], p["rows"]))
     results = {"attached": [], "separated": [], "sensitivity": [], "momentum": momentum, "rate_terms": rates,
-               "derivatives": derivatives, "spins": spins}
+               "derivatives": derivatives, "spins": spins, "motion_parameters": motions}
     for (kind, _), point in zip(jobs, points[n_momentum:]):
         results[kind].append(point)
     summary = {"code_version": code_version(), "command": _command(args),
@@ -328,6 +352,24 @@ def _derivatives(args, pool) -> dict:
     return {"attached": attached, **sep, "separated": routes, "steps": steps, "neutral_points": neutral}
 
 
+def _motion_parameters(args, pool) -> list:
+    """The rate terms of ``MOTION_TERMS`` at ``MOTION_POINT_DEG`` with the default characteristic
+    motions and with each of ``MOTION_VARIANTS`` on each of ``MOTION_LATTICES`` (the runs a
+    variant leaves unchanged come from the run cache)."""
+    from aero.characteristic import CharacteristicMotions
+
+    sigma, psi = (np.radians([v]) for v in MOTION_POINT_DEG)
+    out = []
+    for separation, rows in MOTION_LATTICES:
+        for label, kw in (("default", {}), *MOTION_VARIANTS):
+            tables = build_tables(vlm.delta_wing(rows=rows), sigma, psi, pool, motions=CharacteristicMotions(**kw),
+                                  separation=separation, cache_dir=args.cache_dir or default_cache_dir(),
+                                  progress=not args.no_progress)
+            out.append({"separation": separation, "rows": rows, "variant": label,
+                        **{f"{k}_{t}": float(getattr(tables, t)[k][0, 0]) for t, k in MOTION_TERMS}})
+    return out
+
+
 def _separated_tables(args, pool):
     """The separated tables of ``DERIVATIVE_SEPARATED`` (the flight command line's grid),
     through the run cache."""
@@ -365,6 +407,7 @@ def _spins(args, pool) -> dict:
 #: The options that change the results, which the document's command line shows when they
 #: differ from their defaults (the output, the workers, the cache and the progress bars do not).
 _REPRODUCED = ("rows", "sigma_deg", "sensitivity_sigma_deg", "travel", "window", "rate_rows", "derivative_rows",
+               "no_motion_study",
                *(f"{name}_summary" for name, _, _ in SUMMARIES), "wing_rock_folder")
 
 
@@ -379,7 +422,8 @@ def _command(args) -> str:
     parser = _parser()
     changed = [d for d in _REPRODUCED if getattr(args, d) != parser.get_default(d)]
     return " ".join(["python -m scenarios.results",
-                     *(f"--{d.replace('_', '-')} {_shown(getattr(args, d))}".rstrip() for d in changed)])
+                     *(f"--{d.replace('_', '-')}" + ("" if isinstance(getattr(args, d), bool)
+                                                    else f" {_shown(getattr(args, d))}".rstrip()) for d in changed)])
 
 
 def _shared(args) -> list:

@@ -39,6 +39,8 @@ def markdown(summary: dict) -> str:
         lines += _wing_rock_section(summary["wing_rock"])
     if summary.get("derivatives"):
         lines += _derivatives_section(summary["derivatives"], ref)
+    if summary.get("motion_parameters"):
+        lines += _motion_section(summary["motion_parameters"])
     return "\n".join(lines) + "\n"
 
 
@@ -345,3 +347,27 @@ def _derivatives_section(d, ref) -> list:
                        + " | ".join(f"{p[k]:.5g}" for k in cols) + " |")
     return out + [""]
 
+
+
+def _motion_section(points) -> list:
+    terms = [k for k in points[0] if k not in ("separation", "rows", "variant")]
+    sigma, psi = results.MOTION_POINT_DEG
+    out = ["## Characteristic-motion parameters", "",
+           f"The Eq. (1) rate terms at sigma {sigma:g} deg, psi {psi:g} deg (per unit rate b/2U, moments about "
+           "0.5 c) with the default characteristic motions (`aero.CharacteristicMotions()`: amplitudes 1 deg, "
+           "k = 0.2, coning rate 0.05, the default transient), and their change when one parameter is varied, "
+           "as a fraction of the default term.", ""]
+    for separation in (True, False):
+        rows = [p for p in points if p["separation"] == separation]
+        if not rows:
+            continue
+        base = next(p for p in rows if p["variant"] == "default")
+        out += [f"{'Separated' if separation else 'Attached'} flow, {base['rows']} rows:", "",
+                "| motions | " + " | ".join(terms) + " |", "|---|" + "---:|" * len(terms),
+                "| default | " + " | ".join(f"{base[k]:+.4f}" for k in terms) + " |"]
+        for p in rows:
+            if p is not base:
+                cells = [f"{100 * (p[k] / base[k] - 1):+.2g} %" if base[k] else "-" for k in terms]
+                out.append(f"| {p['variant']} | " + " | ".join(cells) + " |")
+        out.append("")
+    return out

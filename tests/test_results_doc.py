@@ -30,7 +30,8 @@ def test_results_table_reports_each_lattice_and_judges_the_targets(tmp_path):
                "DERIVATIVE_SEPARATED": {"sigma_deg": 20.0, "rows": 3, "table_sigma_deg": (15.0, 20.0, 25.0),
                                         "table_psi_deg": (0.0, 5.0)},
                "DERIVATIVE_STEP_CASES": ((3, False, 20.0),), "DERIVATIVE_STEPS": ((0.5, 0.005), (1.0, 0.01)),
-               "SPIN_SIGMA_DEG": (20.0,)}
+               "SPIN_SIGMA_DEG": (20.0,), "MOTION_LATTICES": ((False, 3),),
+               "MOTION_VARIANTS": (("coning rate 0.1", {"coning_rates": (0.1,)}),)}
     original = {k: getattr(results, k) for k in reduced}
     for k, v in reduced.items():
         setattr(results, k, v)
@@ -71,6 +72,15 @@ def test_results_table_reports_each_lattice_and_judges_the_targets(tmp_path):
     assert f"| 3 rows, attached, 20 deg | 0.5, 0.005 | {steps[0]['CL_alpha']:.5g} |" in text
     (x_np,) = [p["x_np"] for p in data["derivatives"]["neutral_points"] if p["sigma_deg"] == 20.0]
     assert x_np == pytest.approx(routes["tables"]["x_np"], abs=1e-12)  # the same tables, the same point
+    # a coning rate leaves the oscillation runs (the same cache entries) and their terms as
+    # they are, and moves the coning slope by its curvature: a little, not nothing
+    base, coning = data["motion_parameters"]
+    assert base["variant"] == "default" and coning["variant"] == "coning rate 0.1"
+    for key in ("CN_sigma_dot", "Cm_sigma_dot", "Cl_psi_dot", "Cn_psi_dot"):
+        assert coning[key] == base[key], key
+    for key in ("CN_phi_dot", "Cl_phi_dot"):
+        assert 0.0 < abs(coning[key] / base[key] - 1) < 0.1, key
+    assert "## Characteristic-motion parameters" in text and "| coning rate 0.1 | +0 % | +0 % |" in text
     # the 3-row tables' centre of pressure lies ahead of the default aircraft's centre of mass:
     # no trim, and the document quotes why
     (spin,) = data["spins"]["points"]
@@ -132,6 +142,6 @@ def test_committed_results_table_is_the_generated_one_with_the_default_command()
     for section in ("## Attached flow", "## Separated steady loads", "## Sensitivity to the numerical lengths",
                     "## Rate terms against the lattice", "## Momentum check", "## The paper's validation", "## Where the model breaks down",
                     "## Flight: trim and modes of the default aircraft", "## Flight: steady spins and turns",
-                    "## Wing rock", "## Stability derivatives"):
+                    "## Wing rock", "## Stability derivatives", "## Characteristic-motion parameters"):
         assert section in text
     assert f"| 20 | {vlm.DEFAULT_ROWS} |" in text
