@@ -53,11 +53,11 @@ MAX_CONING_RATE = 0.5
 MIN_STEPS_PER_CYCLE = 8
 #: Start-up transient of oscillation runs with separation, chords: long enough that a longer
 #: one moves the terms far less than their uncertainty from the lattice (docs/tables.md,
-#: "Transient"; docs/results.md, "Characteristic-motion parameters").
+#: "Chosen motion parameters"; docs/results.md, "Characteristic-motion parameters").
 SEPARATED_TRANSIENT = 8.0
 #: Start-up transient of attached-flow runs beyond the wake length, chords: the far wake is
 #: dropped after ``SolverOptions.wake_length`` chords, so the attached solution forgets the
-#: impulsive start then (docs/tables.md, "Transient").
+#: impulsive start then (docs/tables.md, "Chosen motion parameters").
 ATTACHED_TRANSIENT_MARGIN = 1.0
 
 
@@ -96,7 +96,7 @@ class CharacteristicMotions:
     transient : float or None
         Chords travelled before the first analysed cycle of an oscillation run.  None:
         ``SEPARATED_TRANSIENT`` (8 chords) with separation, the wake length plus one chord
-        (``ATTACHED_TRANSIENT_MARGIN``) without (docs/tables.md, "Transient").
+        (``ATTACHED_TRANSIENT_MARGIN``) without (docs/tables.md, "Chosen motion parameters").
     cycles : int
         Cycles analysed after the transient (>= 2): the terms come from the last one, and the
         change from the one before is the convergence check.
