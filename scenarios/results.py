@@ -58,6 +58,7 @@ import numpy as np
 
 import vlm
 from aero.build import build_tables, default_cache_dir, default_executor
+from aero.characteristic import CharacteristicMotions
 from aero.tables import code_version
 from aero.validation import gather
 
@@ -356,8 +357,6 @@ def _motion_parameters(args, pool) -> list:
     """The rate terms of ``MOTION_TERMS`` at ``MOTION_POINT_DEG`` with the default characteristic
     motions and with each of ``MOTION_VARIANTS`` on each of ``MOTION_LATTICES`` (the runs a
     variant leaves unchanged come from the run cache)."""
-    from aero.characteristic import CharacteristicMotions
-
     sigma, psi = (np.radians([v]) for v in MOTION_POINT_DEG)
     out = []
     for separation, rows in MOTION_LATTICES:

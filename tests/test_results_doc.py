@@ -133,6 +133,15 @@ def test_bad_arguments_exit_2_before_any_run(tmp_path, capsys):
     assert "no wing_rock.json for ar1-76deg" in capsys.readouterr().err
 
 
+def test_command_line_reproduces_the_options_off_their_defaults():
+    """The command a document names: a flag without a value, a list by its items, an empty
+    list by the option alone; the output, workers and cache are not part of it."""
+    args = results._parser().parse_args(["--no-motion-study", "--rows", "5", "10", "--sensitivity-sigma-deg",
+                                         "--workers", "1", "--out", "x.md"])
+    assert results._command(args) == ("python -m scenarios.results --rows 5 10 --sensitivity-sigma-deg "
+                                      "--no-motion-study")
+
+
 def test_committed_results_table_is_the_generated_one_with_the_default_command():
     """docs/results.md is written by the generator with its default settings (its header
     names the command), and every section the documents link to is there."""
