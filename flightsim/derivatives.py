@@ -33,8 +33,8 @@ Two axis systems (:data:`AXES`), both with the origin at the moment reference po
   rates p' and r' about x' and z'.  The axes follow alpha: the alpha column is the total
   derivative (CL_alpha is the lift-curve slope), the other columns are at the reference alpha.
 
-Conventions: docs/conventions.md.  Relations and measured values: docs/flightsim.md,
-"15. Stability derivatives".
+Conventions: docs/conventions.md.  Relations: docs/flightsim.md, "15. Stability
+derivatives"; measured values: docs/results.md, "Stability derivatives".
 """
 
 from __future__ import annotations

@@ -136,7 +136,7 @@ def standard_density(geometric_m: float) -> float:
 
     rho = rho0 (1 - L H / T0)^4.2559 with H = r0 h / (r0 + h) (rho0 = 1.22501 kg/m^3, L / T0 =
     2.25577e-5 /m, r0 = 6356.766 km), with JSBSim's constants: its standard atmosphere to
-    1e-9 relative (measured with JSBSim 1.3.3 at 0 to 11 km, ``tests/test_jsbsim.py``).
+    1e-9 relative at 0 to 11 km (``tests/test_jsbsim.py``).
     """
     h = float(geometric_m)
     geopotential = _R0 * h / (_R0 + h)

@@ -25,11 +25,11 @@ the eigenvector, and a classical name where one is identifiable:
     angle-of-attack change.  The short-period approximation holds the speed (rho = 0), the
     Lanchester phugoid the angle of attack (rho = inf).  A root is short-period-like when
     rho <= 0.25 (:data:`SHORT_PERIOD_MAX_SPEED_RATIO`), phugoid-like when rho >= 0.75
-    (:data:`PHUGOID_MIN_SPEED_RATIO`); in between it is neither.  Measured on the default
-    aircraft, attached tables, 20-30 deg: short period rho = 0.03-0.09, phugoid 1.0-1.8 (the
-    time scales are only 4-30 apart at these speeds, so the phugoid does move sigma).  Each
-    name goes to one pair, or to up to two real roots when no candidate is a pair, the best
-    matches first (largest rho for the phugoid, smallest for the short period):
+    (:data:`PHUGOID_MIN_SPEED_RATIO`); in between it is neither (the thresholds leave room for
+    a light model, whose phugoid and short-period time scales lie closer together than a
+    transport's, so that its phugoid moves sigma too).  Each name goes to one pair, or to up
+    to two real roots when no candidate is a pair, the best matches first (largest rho for
+    the phugoid, smallest for the short period):
     ``short period`` / ``short period (real root)`` / ``pitch divergence (short period, real
     root)`` (Re > 0), ``phugoid`` / ``phugoid (real root)`` / ``divergence (phugoid, real
     root)``; the others are ``longitudinal oscillation``, ``longitudinal real root`` or

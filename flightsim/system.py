@@ -174,7 +174,7 @@ class FlightSystem:
         are evaluated there (each size x n_steps).  Returned
         wrapped for numeric calls (rows = steps); ``.function`` is the casadi Function.
         ``compiled`` compiles it with casadi's jit and a C compiler (built once per system
-        and size, ~0.5 s; without a compiler the virtual machine is used).
+        and size; without a compiler the virtual machine is used).
         """
         key = (int(n_steps), bool(compiled))
         if key not in self._rk4:

@@ -24,8 +24,9 @@ def test_brown_michael_tends_to_slender_wing_theory_and_meets_its_conditions():
     """As lambda -> 0 the vortex runs into the edge and CN tends to slender-wing theory's
     pi A / 2 alpha (Jones 1946; A = 4 tan eps); at the paper's 20 deg (lambda 1.456) the velocity
     stays finite at the edge (Kutta) and the solution is a root of the force-free condition.
-    Measured: CN / (pi A / 2 tan alpha) = 1.008 at lambda = 1e-3; |dW/dsigma| 2.22 / 2.12 at 1e-3 /
-    1e-7 from the edge (without the vortex 22 / 2236: the attached flow's edge singularity)."""
+    With the vortex |dW/dsigma| stays bounded toward the edge: at 1e-7 from it, less than 1.5
+    times its value at 1e-3, where the attached flow's edge singularity would grow as the
+    inverse square root of the distance (a factor 100)."""
     tan_eps = 0.25
     alpha = np.arctan(1e-3 * tan_eps)
     assert bm.normal_force(alpha, tan_eps) / (np.pi * 2 * tan_eps * np.tan(alpha)) == pytest.approx(1.0, abs=0.02)

@@ -33,14 +33,14 @@ from aero.characteristic import CharacteristicMotions, plan_runs
 
 DEG = np.radians
 
-#: The reduced separated case: 8 runs of 9 to 38 steps on 12 panels (about 0.3 s serial).  Steady
+#: The reduced separated case: 8 runs of 9 to 38 steps on 12 panels.  Steady
 #: and coning runs stop at 3 chords, before vlm applies its steady-state test at all (it waits
 #: for the wake length, 4 chords), so they are "not steady" whatever the solver's state.
 SEP_WING = vlm.delta_wing(rows=3)
 SEP_GRID = (DEG([25.0]), DEG([0.0, 5.0]))
 SEP_MOTIONS = CharacteristicMotions(pitch_frequency=0.3, roll_frequency=0.3, transient=2.0, max_travel=3.0)
 
-#: The attached case: 24 runs on 20 panels, a grid symmetric in psi (about 2 s serial).
+#: The attached case: 24 runs on 20 panels, a grid symmetric in psi.
 ATT_WING = vlm.delta_wing(rows=4)
 ATT_SIGMA, ATT_PSI = DEG([4.0, 8.0]), DEG([-5.0, 0.0, 5.0])
 

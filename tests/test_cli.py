@@ -92,10 +92,10 @@ def test_separated_caveat_reported(capsys):
     """A separated run's table carries the accuracy caveat; an attached one does not."""
     code, out, err = run_main([*SMALL, "--sigma-deg", "20"], capsys)
     assert code == 0, err
-    assert "above measured ones" in out  # the accuracy caveat of separated runs
+    assert "above the measured ones" in out  # the accuracy caveat of separated runs
     code, out, err = run_main([*SMALL, "--attached"], capsys)
     assert code == 0, err
-    assert "above measured ones" not in out
+    assert "above the measured ones" not in out
 
 
 def test_table_output(capsys):

@@ -529,7 +529,7 @@ def test_attached_flow_is_roll_stable_for_positive_psi():
     leading edges the windward (right) edge is then less swept relative to the wind, the
     leeward (left) edge more swept: the right wing carries more normal force.  Upward load on
     y > 0 gives M_x = y F_z < 0: Cl < 0, a moment that lifts the lowered right wing (the
-    swept-wing dihedral effect, Cl_beta < 0).  Attached VLM: Cl(20 deg, +5.7 deg) ~ -0.011."""
+    swept-wing dihedral effect, Cl_beta < 0)."""
     r = vlm.simulate(vlm.delta_wing(rows=4), vlm.Steady(np.radians(20), 0.1), travel=2.0, separation=False)
     assert _final(r)["Cl"] < -1e-3
 

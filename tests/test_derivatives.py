@@ -45,13 +45,13 @@ SMALL_ROWS = 4
 
 @pytest.fixture(scope="module")
 def zero_incidence():
-    """Attached flow at alpha = beta = 0 on 5 and 6 rows (11 runs each, ~1 s)."""
+    """Attached flow at alpha = beta = 0 on 5 and 6 rows (11 runs each)."""
     return {rows: fs.derivatives_from_vlm(vlm.delta_wing(rows=rows), 0.0, separation=False) for rows in (5, 6)}
 
 
 @pytest.fixture(scope="module")
 def small_tables():
-    """Attached Eq. (1) tables on 4 rows, sigma 3, 6, 9 deg x psi 0, 5 deg (24 runs, ~1 s)."""
+    """Attached Eq. (1) tables on 4 rows, sigma 3, 6, 9 deg x psi 0, 5 deg (24 runs)."""
     return aero.build_tables(vlm.delta_wing(rows=SMALL_ROWS), DEG([3.0, 6.0, 9.0]), DEG([0.0, 5.0]),
                              aero.SerialExecutor(), separation=False, progress=False)
 
@@ -72,7 +72,7 @@ def test_lift_slope_and_neutral_point_against_theory(zero_incidence):
     exactly first order: the extrapolation overshoots).  Stability and body axes agree at
     alpha = 0, and CD_alpha vanishes there (CX is even in alpha).  Linear theory puts the
     neutral point at the centre of pressure: against a steady 2 deg run of the same lattice,
-    within 0.002 c.  Measured values: docs/flightsim.md, "15. Stability derivatives"."""
+    within 0.002 c.  Measured values: docs/results.md, "Stability derivatives"."""
     d5, d6 = zero_incidence[5], zero_incidence[6]
     cla5, cla6 = d5.derivative("CL", "alpha"), d6.derivative("CL", "alpha")
     assert cla5 < cla6 < KP_LIFTING_SURFACE

@@ -1,6 +1,6 @@
 """aero.export: tables to CSV and MATLAB, trajectories to MATLAB; each read back and compared.
 
-Synthetic tables (tests/synthetic.py) and a 0.1 s free-to-roll run on them; about 2 s.  The
+Synthetic tables (tests/synthetic.py) and a 0.1 s free-to-roll run on them.  The
 tables CSV carries the metadata as leading ``#`` comment lines: round trip, numpy skipping
 them, and a CSV without them (written before) still reads.
 """

@@ -3,7 +3,7 @@
 Unit checks of the default model's numbers against their derivation (docs/flightsim.md
 section 3), the TOML round trip and the example file, the refusal of non-physical or unknown
 data with messages that name the key, and the signs of the coefficient increments derived
-from physics.  Synthetic tables only; the file takes about a second.
+from physics.  Synthetic tables only.
 """
 
 from __future__ import annotations

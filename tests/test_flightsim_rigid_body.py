@@ -4,7 +4,7 @@ Layers: unit checks of the attitude algebra against vlm.kinematics'
 rotation matrices and a finite-difference DCM; reference solutions of the torque-free rigid
 body (Euler's equations: conserved energy and angular momentum, the analytic precession of a
 symmetric body, Landau & Lifshitz, *Mechanics*, sec. 33) and of flight in vacuum (a
-parabola); the python-control interface.  No aerodynamics (NoAero): the file takes ~2 s.
+parabola); the python-control interface.  No aerodynamics (NoAero).
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ fixed sigma; free-to-pitch: sigma = sigma0 + theta); integrators against each ot
 ground, divergence); the coupled mode's hand-off orders measured on a memoryless stepped
 block whose exact answer is the ODE; the coupled VLM on the free-to-roll rig against the
 table model built from the same attached VLM; CSV output.  Small attached tables (3-row
-lattice, ~2 s to build once) and short runs: the file takes about 15 s.
+lattice, built once) and short runs.
 """
 
 from __future__ import annotations

@@ -12,7 +12,7 @@ Flight: the default aircraft with a roll damper (:func:`fly_test_aircraft`) on a
 tables of the 3-row delta, sideslipping and rolling at sigma = 25 deg, 6.5 m/s, for 5 s, in
 JSBSim (dt 1 ms, Adams-Bashforth 4) at the altitude of the aircraft's density and in
 flightsim (RK4, 1 ms, bilinear tables as JSBSim's); the loads at the start must be the same
-numbers and the histories agree within the bound the test derives.  All tests: about 12 s.
+numbers and the histories agree within the bound the test derives.
 """
 
 from __future__ import annotations
@@ -54,8 +54,8 @@ from flightsim.jsbsim_export import (
 HAVE_JSBSIM = importlib.util.find_spec("jsbsim") is not None
 #: JSBSim integrates rotational rate and position with rectangular Euler by default, which at
 #: 1 ms builds up phase and amplitude error on the light plate's fast, growing roll
-#: oscillation (0.26 rad/s in p after 0.9 s from p0 = 0.3 rad/s); code 5 (Adams-Bashforth
-#: 4) for all four brings it to 0.003 rad/s.
+#: oscillation within a second; code 5 (Adams-Bashforth 4) for all four keeps it inside the
+#: fly-test's tolerance.
 INTEGRATORS = {f"simulation/integrator/{a}/{b}": 5 for a in ("rate", "position") for b in ("rotational", "translational")}
 
 #: The start of every JSBSim child script: the configuration from argv, an executive on its root.
@@ -211,7 +211,7 @@ def test_jsbsim_has_the_exact_mass_and_inertia_and_its_density_at_standard_altit
     for rho, alt in zip(densities, alts):
         d = out[str(alt.geometric_ft)]
         assert d["position/h-sl-ft"] == pytest.approx(alt.geometric_ft, rel=1e-9, abs=1e-6)
-        # US 1976 with JSBSim's constants: measured 1e-10; the issue's 1.225 (1 - 2.25577e-5 h)^4.2559 is 1e-5 off
+        # US 1976 with JSBSim's constants; the troposphere's 1.225 (1 - 2.25577e-5 h)^4.2559 is 1e-5 off
         assert d["atmosphere/rho-slugs_ft3"] * SLUG_FT3 == pytest.approx(rho, rel=1e-9)
         assert standard_density(alt.geometric_m) == pytest.approx(rho, rel=1e-12)
     d = out[str(alts[0].geometric_ft)]
@@ -257,20 +257,18 @@ def test_exported_aircraft_flies_in_jsbsim_as_flightsim_table_mode(tmp_path):
     * mass and inertia: written in slug and slug ft^2 with the exact factors (read back to
       1e-12 in ``test_mass_inertia_and_lengths_read_back_exactly``; JSBSim's own KG*M2 factor
       made them 9e-5 small).  So the angular accelerations at the start agree to 1e-6;
-    * the earth: JSBSim's WGS84 gravity and rotating earth move v_dot at the same state by
-      (-4.5e-6, 5.1e-4, -3.9e-3) m/s^2 (measured at the start; normal gravity at 45 deg and
-      1.1 km is 3.9e-3 below g0, Coriolis 2 Omega V ~ 1e-3): at most 0.02 m/s after 5 s if
-      nothing fed back; asserted below 5e-3 m/s^2;
+    * the earth: JSBSim's WGS84 gravity and rotating earth move v_dot at the same state
+      (normal gravity at 45 deg and 1.1 km is 3.9e-3 m/s^2 below g0, Coriolis 2 Omega V ~
+      1e-3 m/s^2): at most 0.02 m/s after 5 s if nothing fed back; asserted below 5e-3 m/s^2;
     * density: JSBSim's changes with altitude (-1e-4 per m), flightsim's is constant; the
       flight descends and climbs a few metres (5 m net in 5 s), so 5e-4 in the loads.
 
     Tolerance: flightsim flies a second time with the last two changed as JSBSim has them
-    (gravity g0 less the measured offset's norm, and the density JSBSim reached farthest
+    (gravity g0 less the norm of the offset at the start, and the density JSBSim reached farthest
     from the aircraft's); the running maximum of that run's departure from the first, times
     3, plus 1e-3 (m/s, rad/s, rad: the integrators and the Coriolis terms the second run
-    leaves out) is the tolerance at each sample.  Measured: at most 0.5 of it (p, 0.009
-    rad/s against a roll oscillation of 1.3 rad/s peak to peak); an inertia 1 % off, or
-    Cl_p -0.030 instead of -0.035 on one side, fails by a factor 17 and 22.
+    leaves out) is the tolerance at each sample.  An inertia 1 % off, or Cl_p -0.030 instead
+    of -0.035 on one side, fails it by more than a factor 10.
     """
     wing = vlm.delta_wing(rows=3)
     tables = aero.build_tables(wing, np.radians([15.0, 20.0, 25.0, 30.0, 35.0]), np.radians([0.0, 5.0, 10.0, 15.0]),
@@ -331,13 +329,13 @@ def test_exported_aircraft_flies_in_jsbsim_as_flightsim_table_mode(tmp_path):
 
     fs_hist = history(aircraft, fs.rigid_body.STANDARD_GRAVITY)
     js_hist = np.column_stack([j[n] * (FT if n.endswith("-fps") else 1.0) for n in states])
-    # the earth model's acceleration offset, measured at the start: JSBSim minus flightsim
+    # the earth model's acceleration offset at the start: JSBSim minus flightsim
     system = fs.system.FlightSystem(fs.FreeFlight(aircraft), block)
     x_dot = system.rhs(0.0, x0, np.array([delta_e, 0.0]))
     offset_v_dot = np.array([j[f"accelerations/{a}dot-ft_sec2"][0] for a in "uvw"]) * FT - x_dot[3:6]
     offset_omega_dot = np.array([j[f"accelerations/{a}dot-rad_sec2"][0] for a in "pqr"]) - x_dot[10:13]
-    # same loads, mass and inertia: the angular accelerations agree to 1e-6 (measured 4e-8; the
-    # inertias 9e-5 small of JSBSim's KG*M2 factor would give 9e-5); the earth model moves v_dot
+    # same loads, mass and inertia: the angular accelerations agree to 1e-6 (the inertias 9e-5
+    # small of JSBSim's KG*M2 factor would give 9e-5); the earth model moves v_dot
     # by less than 5e-3 m/s^2 (normal gravity at 45 deg and 1.1 km is 3.9e-3 below g0; Coriolis
     # 2 Omega V ~ 1e-3)
     assert np.all(np.abs(offset_omega_dot) <= 1e-6 * np.max(np.abs(x_dot[10:13]))), offset_omega_dot
@@ -381,10 +379,10 @@ _ACCEL = _PRELUDE + textwrap.dedent("""
 @pytest.mark.skipif(not HAVE_JSBSIM, reason="jsbsim is not installed (pip install jsbsim, or pip install -e .[test])")
 def test_products_of_inertia_give_jsbsim_the_same_angular_accelerations(tmp_path):
     # JSBSim's <ixz> is the tensor entry (-int x z dm) while <ixy>, <iyz> are int x y dm, int y z dm
-    # (measured: the opposite sign on ixz changed r_dot by 0.38 rad/s^2 here).  At the same state
-    # the angular accelerations agree to 1e-6 of the largest (107 rad/s^2; measured 2.6e-7, the
-    # earth's rotation, 7.3e-5 rad/s, in JSBSim's gyroscopic terms; with the inertia in KG*M2,
-    # JSBSim's rounded factor made it 1e-4; the wrong ixz sign gave ~10 %).
+    # (the opposite sign on ixz moves r_dot far beyond the tolerance).  At the same state the
+    # angular accelerations agree to 1e-6 of the largest (what is left is the earth's rotation,
+    # 7.3e-5 rad/s, in JSBSim's gyroscopic terms; with the inertia in KG*M2, JSBSim's rounded
+    # factor would give 1e-4).
     tables = random_tables(wing=vlm.delta_wing(rows=3))
     aircraft = _products_aircraft().replace(cg_z=0.0)
     with pytest.warns(TableRangeWarning):

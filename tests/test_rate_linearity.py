@@ -3,7 +3,7 @@
 Katz & Schiff's reduction divides the out-of-phase response of a small pitch or roll
 oscillation by its amplitude and frequency: the quotient is a property of the flow only if
 the response is linear in the amplitude, as it is for any smooth discretisation at small
-amplitude.  Separated flow on the paper's lattice (5 rows, sigma 25 deg, psi 0; about 6 s).
+amplitude.  Separated flow on the paper's lattice (5 rows, sigma 25 deg, psi 0).
 
 A lift of every newly launched leading-edge node to the clearance layer, as the solver once
 did, is a non-smooth constraint on the young sheet: the terms then changed several-fold

@@ -1,7 +1,7 @@
 """scenarios.wing_rock and scenarios.sweep on reduced cases: files, classification, determinism, bad input.
 
 The tables are attached-flow tables on a 3-row lattice on the paper's grid, built once into a
-run cache shared by the tests (serially, ~3 s), so the scenarios read them from the cache.
+run cache shared by the tests (serially), so the scenarios read them from the cache.
 """
 
 import concurrent.futures as cf

@@ -6,9 +6,9 @@ rates are those of the state; a simulation from the trimmed state stays on it an
 the helix; the linearisation (A - Omega G) predicts the nonlinear growth of perturbations
 along each mode, where the plain Jacobian does not; zero coning rate gives the glide;
 requests outside the tables or without a solution fail with a message.  The default aircraft
-ballasted for a centre of mass at 0.60 c (as far ahead of the attached tables' centre of pressure,
-0.64 c, as the default's 0.57 c is of the separated one (0.60 c)), attached-flow tables of the 3-row
-lattice on sigma 15..35 deg (~2 s to build); the file takes about 20 s.
+ballasted for a centre of mass at 0.60 c (about as far ahead of the attached tables' centre of
+pressure as the default's 0.57 c is of the separated one), attached-flow tables of the 3-row
+lattice on sigma 15..35 deg, built once.
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ equilibrium; sigma outside the tables) exits 1 with the trim's message. The wing
 the free-to-roll rig (issue 5): where the linear roll oscillation crosses into instability as
 sigma varies agrees with where the nonlinear simulation starts to grow (on tables edited to have
 a crossing: the attached ones have none); the sting's roll psi0 only offsets the rig angle.
-Attached-flow tables of the 3-row lattice on sigma 15..35 deg (built once, ~2 s)."""
+Attached-flow tables of the 3-row lattice on sigma 15..35 deg (built once)."""
 
 from __future__ import annotations
 

@@ -57,9 +57,8 @@ def test_mixed_precision_moves_the_loads_by_round_off(rows, sigma_deg):
     """precision="mixed" (the sheets convected with float32 sums) against "double" on a
     separated impulsive start: every step's CN and Cm within 1e-3 of the history's peak and
     the settled loads (last fifth of 4 chords) within 1e-5 of the peak (Cm about the mid-chord
-    nearly vanishes on 5 rows).  Measured: about
-    2e-6 of the peak on 5 and 10 rows and 4e-4 on 20 rows (whose transient is the most
-    sensitive), 1e-6 at steady state."""
+    nearly vanishes on 5 rows).  Finer lattices' transients are the more sensitive, so the
+    bound on the history is the looser one."""
     w = vlm.delta_wing(rows=rows)
     motion = vlm.Steady(np.radians(sigma_deg))
     runs = [vlm.simulate(w, motion, travel=4.0, options=vlm.SolverOptions(precision=p)) for p in ("double", "mixed")]

@@ -7,7 +7,7 @@ the equations they claim (glide: the flight-path angle from the earth-axes veloc
 trims (sigma beyond the table, a speed with no equilibrium inside it) with messages naming
 the bound; the linear model's response against the nonlinear simulation on the free-to-roll
 rig; the modes' names.  Attached-flow tables of the 3-row lattice on sigma 15..35 deg
-(~3 s to build once); the file takes about 10 s.
+(built once).
 """
 
 from __future__ import annotations

@@ -35,9 +35,9 @@ def test_delta_lift_slope_and_centre_of_pressure_against_lifting_surface_theory(
     """Attached flow, AR 1 delta, alpha = 2 deg, steady state.
 
     Lifting-surface theory: CL_alpha = 1.293 /rad, x_cp = 0.6165 c (see module constants);
-    slender-wing theory (1.571, 2/3) is the wrong target for AR 1.  Measured here:
-    CL_alpha 1.180 / 1.246 / 1.272 and x_cp 0.635 / 0.630 / 0.625 on 5 / 10 / 20 rows, a
-    first-order-like approach from below.  The test runs 5 and 10 rows (1.3 s): the 10-row
+    slender-wing theory (1.571, 2/3) is the wrong target for AR 1.  The slope approaches it
+    from below at about first order (docs/results.md, "Attached flow").  The test runs 5 and
+    10 rows: the 10-row
     slope must lie within 5 % of lifting-surface theory, above the 5-row value (converging
     toward it), and more than 15 % below slender-wing theory; x_cp within 0.02 c.
     """
@@ -460,9 +460,8 @@ def test_low_aspect_ratio_lift_slope_converges_to_helmbold(make, coarse, fine):
     """Attached flow, 2 deg: the lattice's lift slope converges at first order (the side
     edges' singularity) from above; extrapolated from two lattices it lies within 6 % of
     Helmbold's formula, an approximation (for the AR 1 delta it gives 1.257 against the
-    lifting-surface 1.293, 3 % low).  Measured: cropped delta (AR 0.43, taper 0.4,
-    tan(sweep of the half-chord line) 2) 0.737 / 0.703 on 10 / 20 rows -> 0.670 against
-    0.638; rectangle AR 1, 8x8 / 16x16: 1.656 / 1.558 -> 1.460 against 1.483."""
+    lifting-surface 1.293, 3 % low).  The cropped delta has AR 0.43, taper 0.4 and
+    tan(sweep of the half-chord line) 2."""
     a = np.radians(2.0)
     cla = {}
     for r in (coarse, fine):

@@ -363,8 +363,8 @@ def _table(report, motion_text):
         value = f"{report['coefficients'][k]:+.6f}".replace("-0.000000", "+0.000000")
         lines.append(f"  {k:<3} {DESCRIPTIONS[k]:<28} {value}")
     if report["settings"]["separation"]:
-        lines.append("  note: the separated loads converge to about 20 % above measured ones, and the paper's 5 rows")
-        lines.append("        do not resolve them (docs/results.md; docs/method.md, 'Status of the separated solution')")
+        lines.append("  note: the separated loads converge to a limit above the measured ones, and the paper's 5")
+        lines.append("        rows do not resolve them (docs/results.md; docs/method.md, 'Status of the separated solution')")
     for key, what in (("plot", "histories"), ("wake", "wake picture"), ("crossflow", "crossflow picture"),
                       ("loading", "spanwise loading")):
         if key in report["files"]:
