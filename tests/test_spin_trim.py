@@ -87,12 +87,12 @@ def test_free_spin_with_the_ailerons_neutral(flight, spins, sigma_deg):
 
 
 def test_spin_is_an_equilibrium_when_simulated(flight, spins):
-    """1 s from the trimmed state.  The spin is unstable (an oscillation at ~23 rad/s grows as
-    exp(0.98 t)), so the state drifts by the trim residual (1e-14) and the integrator's error
-    (rtol 1e-9 of ~8 m/s) amplified by e, far below the tolerance.  The bound 1e-7 leaves room for
-    other integrators and is far below the drift of a wrong equilibrium: the same state with
-    the angular velocity along the velocity (Tobak-Schiff coning) instead of the vertical
-    drifts by 0.88 (m/s, rad/s) within the second and leaves the tables."""
+    """1 s from the trimmed state.  The spin is unstable (a fast oscillation grows at about one
+    e-fold a second), so the state drifts by the trim residual (below 1e-9) and the integrator's
+    error (rtol 1e-9) amplified by that growth, far below the tolerance.  The bound 1e-7 leaves
+    room for other integrators and is far below the drift of a wrong equilibrium: the same
+    state with the angular velocity along the velocity (Tobak-Schiff coning) instead of the
+    vertical drifts by order one (m/s, rad/s) within the second and leaves the tables."""
     res = spins[20.0]
     run = fs.simulate(flight, x0=res.state, duration=1.0, u=res.inputs, options=fs.IntegrationOptions(dt=0.05))
     assert run.status == 0, run.message
@@ -112,7 +112,7 @@ def test_spin_linearisation_predicts_the_nonlinear_perturbations(flight, spins):
     """Released from the spin plus 1e-5 times each mode's (real) eigenvector, the body rows follow
     expm((A - Omega G) t) over 1 s to well within 1e-4 of the perturbation (the tolerance leaves
     room for the integrator, rtol 1e-12); the plain Jacobian A, which ignores that the attitude
-    turns, misses the slow modes by 15-20 %."""
+    turns, misses the slow modes by more than 10 %."""
     res = spins[20.0]
     lin = linearize(flight, res)
     omega = res.variables["spin_rate"]
