@@ -291,3 +291,16 @@ def test_every_command_line_documents_every_option_and_can_run_quietly(module, f
             assert options & {"--no-progress", "--progress"}, f"{where}: no --no-progress"
 
     walk(getattr(importlib.import_module(module), factory)(), module)
+
+
+def test_moment_reference_moves_the_moments_by_the_force_transfer(capsys):
+    """--moment-reference h: the wing's moments about x / c = h aft of the apex.  A steady run
+    does not depend on the point, so Cm(h) - Cm(0.5) = (h - 0.5) CN exactly (docs/conventions.md,
+    the moment transfer) and the forces do not move; a point far off the wing is refused (exit 2)."""
+    runs = {h: run_json([*SMALL, "--attached", "--moment-reference", h], capsys) for h in (0.5, 0.25)}
+    base, moved = (runs[h]["coefficients"] for h in (0.5, 0.25))
+    assert runs[0.25]["wing"]["moment_reference"] == 0.25
+    assert moved["CN"] == pytest.approx(base["CN"], rel=1e-12)
+    assert moved["Cm"] - base["Cm"] == pytest.approx((0.25 - 0.5) * base["CN"], abs=1e-9)
+    code, _, err = run_main([*SMALL, "--moment-reference", "20"], capsys)
+    assert code == 2 and "moment_reference" in err

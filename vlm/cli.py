@@ -114,6 +114,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"chordwise panel rows (default: {DEFAULT_ROWS} for delta, {PAPER_ROWS} with --preset paper, 4 for rectangular)")
     g.add_argument("--columns", type=_count, default=None,
                    help="spanwise panel columns, rectangular wing only (default: 13)")
+    g.add_argument("--moment-reference", type=_number, default=0.5, metavar="X_C",
+                   help="moment reference point and centre of the rotations, x / c aft of the apex (the leading "
+                        "edge of a rectangular wing; default: %(default)s)")
 
     g = p.add_argument_group("motion (angles in deg; rates dimensionless)")
     g.add_argument("--motion", choices=MOTIONS, default="steady",
@@ -248,9 +251,10 @@ def _image_formats():
 # ------------------------------------------------------------------------------- building
 def _wing(args):
     if args.planform == "delta":
-        return delta_wing(args.aspect_ratio, rows=args.rows, root_chord=ROOT_CHORD)
-    return rectangular_wing(args.aspect_ratio, rows=args.rows,
-                            columns=args.columns if args.columns is not None else 13, chord=ROOT_CHORD)
+        return delta_wing(args.aspect_ratio, rows=args.rows, root_chord=ROOT_CHORD,
+                          moment_reference=args.moment_reference)
+    return rectangular_wing(args.aspect_ratio, rows=args.rows, columns=args.columns if args.columns is not None else 13,
+                            chord=ROOT_CHORD, moment_reference=args.moment_reference)
 
 
 def _options(args):
