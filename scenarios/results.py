@@ -34,8 +34,8 @@ by default) instead of copying numbers.  Sections:
 11. the default aircraft's steady spins and turns on the separated tables
     (``flightsim.trim_spin``);
 12. the characteristic motions' parameters (amplitude, frequency, coning rate, transient),
-    each varied alone at one grid point: how far the Eq. (1) rate terms move
-    (``--no-motion-study`` skips it).
+    each varied alone at one grid point, and the clearance layer off: how far the Eq. (1)
+    rate terms move (``--no-motion-study`` skips it).
 
 Each section ends with its targets and whether they are met.  References: lifting-surface
 theory's CL_alpha 1.293 per rad and x_cp 0.6165 c for AR 1 (the values Polhamus, NASA TN
@@ -124,17 +124,23 @@ DERIVATIVE_STEP_COLUMNS = (("CL", "alpha"), ("Cm", "alpha"), ("Cl", "beta"), ("C
                            ("Cm", "q"), ("Cn", "r"))
 #: The characteristic motions' parameters, each varied alone from its default at one grid
 #: point (sigma, psi deg), on the default lattice with separation and on the paper's attached
-#: (``MOTION_LATTICES``): (label, ``aero.CharacteristicMotions`` keywords), and the rate terms
-#: reported, (motion, coefficient).
+#: (``MOTION_LATTICES``), and the clearance layer off, at three amplitudes (its lift of the
+#: sheet is a non-smooth constraint, which makes the terms depend on the amplitude): (label,
+#: ``aero.CharacteristicMotions`` keywords, ``vlm.SolverOptions.replace`` keywords), and the
+#: rate terms reported, (motion, coefficient).
 MOTION_POINT_DEG = (25.0, 5.0)
 MOTION_LATTICES = ((True, vlm.DEFAULT_ROWS), (False, vlm.PAPER_ROWS))  # (separation, rows)
+_AMPLITUDES = {a: {"pitch_amplitude": float(np.radians(a)), "roll_amplitude": float(np.radians(a))} for a in (0.5, 1.9)}
 MOTION_VARIANTS = (
-    ("amplitudes 0.5 deg", {"pitch_amplitude": float(np.radians(0.5)), "roll_amplitude": float(np.radians(0.5))}),
-    ("amplitudes 1.9 deg", {"pitch_amplitude": float(np.radians(1.9)), "roll_amplitude": float(np.radians(1.9))}),
-    ("frequencies k = 0.1", {"pitch_frequency": 0.1, "roll_frequency": 0.1}),
-    ("coning rate 0.025", {"coning_rates": (0.025,)}),
-    ("coning rate 0.1", {"coning_rates": (0.1,)}),
-    ("transient 16 chords", {"transient": 16.0}),
+    ("amplitudes 0.5 deg", _AMPLITUDES[0.5], {}),
+    ("amplitudes 1.9 deg", _AMPLITUDES[1.9], {}),
+    ("frequencies k = 0.1", {"pitch_frequency": 0.1, "roll_frequency": 0.1}, {}),
+    ("coning rate 0.025", {"coning_rates": (0.025,)}, {}),
+    ("coning rate 0.1", {"coning_rates": (0.1,)}, {}),
+    ("transient 16 chords", {"transient": 16.0}, {}),
+    ("clearance layer off", {}, {"clearance": 0.0}),
+    ("clearance layer off, amplitudes 0.5 deg", _AMPLITUDES[0.5], {"clearance": 0.0}),
+    ("clearance layer off, amplitudes 1.9 deg", _AMPLITUDES[1.9], {"clearance": 0.0}),
 )
 MOTION_TERMS = (("sigma_dot", "CN"), ("sigma_dot", "Cm"), ("psi_dot", "Cl"), ("psi_dot", "Cn"), ("phi_dot", "CN"),
                 ("phi_dot", "Cl"))
@@ -360,10 +366,10 @@ def _motion_parameters(args, pool) -> list:
     sigma, psi = (np.radians([v]) for v in MOTION_POINT_DEG)
     out = []
     for separation, rows in MOTION_LATTICES:
-        for label, kw in (("default", {}), *MOTION_VARIANTS):
+        for label, kw, options in (("default", {}, {}), *MOTION_VARIANTS):
             tables = build_tables(vlm.delta_wing(rows=rows), sigma, psi, pool, motions=CharacteristicMotions(**kw),
-                                  separation=separation, cache_dir=args.cache_dir or default_cache_dir(),
-                                  progress=not args.no_progress)
+                                  options=vlm.SolverOptions().replace(**options), separation=separation,
+                                  cache_dir=args.cache_dir or default_cache_dir(), progress=not args.no_progress)
             out.append({"separation": separation, "rows": rows, "variant": label,
                         **{f"{k}_{t}": float(getattr(tables, t)[k][0, 0]) for t, k in MOTION_TERMS}})
     return out

@@ -356,7 +356,8 @@ def _motion_section(points) -> list:
            f"The Eq. (1) rate terms at sigma {sigma:g} deg, psi {psi:g} deg (per unit rate b/2U, moments about "
            "0.5 c) with the default characteristic motions (`aero.CharacteristicMotions()`: amplitudes 1 deg, "
            "k = 0.2, coning rate 0.05, the default transient), and their change when one parameter is varied, "
-           "as a fraction of the default term.", ""]
+           "as a fraction of the default term; last, the clearance layer off (`clearance=0`) at three amplitudes.",
+           ""]
     for separation in (True, False):
         rows = [p for p in points if p["separation"] == separation]
         if not rows:

@@ -31,7 +31,7 @@ def test_results_table_reports_each_lattice_and_judges_the_targets(tmp_path):
                                         "table_psi_deg": (0.0, 5.0)},
                "DERIVATIVE_STEP_CASES": ((3, False, 20.0),), "DERIVATIVE_STEPS": ((0.5, 0.005), (1.0, 0.01)),
                "SPIN_SIGMA_DEG": (20.0,), "MOTION_LATTICES": ((False, 3),),
-               "MOTION_VARIANTS": (("coning rate 0.1", {"coning_rates": (0.1,)}),)}
+               "MOTION_VARIANTS": (("coning rate 0.1", {"coning_rates": (0.1,)}, {}),)}
     original = {k: getattr(results, k) for k in reduced}
     for k, v in reduced.items():
         setattr(results, k, v)
