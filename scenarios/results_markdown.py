@@ -13,6 +13,12 @@ def _pct(x: float) -> str:
     return f"{100 * x:+.1f} %"
 
 
+def _change(x: float) -> str:
+    """A relative change in per cent, two significant digits below 10 % and whole ones above."""
+    p = 100 * x
+    return f"{p:+.0f} %" if abs(p) >= 10 else f"{p:+.2g} %"
+
+
 def markdown(summary: dict) -> str:
     """The results document of a :func:`run` summary."""
     ref = summary["references"]
@@ -368,7 +374,7 @@ def _motion_section(points) -> list:
                 "| default | " + " | ".join(f"{base[k]:+.4f}" for k in terms) + " |"]
         for p in rows:
             if p is not base:
-                cells = [f"{100 * (p[k] / base[k] - 1):+.2g} %" if base[k] else "-" for k in terms]
+                cells = [_change(p[k] / base[k] - 1) if base[k] else "-" for k in terms]
                 out.append(f"| {p['variant']} | " + " | ".join(cells) + " |")
         out.append("")
     return out
