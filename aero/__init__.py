@@ -26,8 +26,14 @@ from .validation import Comparison, ValidationCase, compare, compare_cases, pape
 
 #: Names of :mod:`aero.build`, imported on first use, so that ``python -m aero.build`` runs
 #: the module once (an eager import here would load it before runpy executes it as __main__).
-_BUILD_NAMES = ("RunDivergedError", "RunEvent", "SerialExecutor", "build_tables", "default_cache_dir",
-                "default_executor")
+_BUILD_NAMES = (
+    "RunDivergedError",
+    "RunEvent",
+    "SerialExecutor",
+    "build_tables",
+    "default_cache_dir",
+    "default_executor",
+)
 
 
 def __getattr__(name):

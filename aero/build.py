@@ -56,6 +56,7 @@ from .executors import (  # noqa: F401  (likewise the executors')
 )
 from .tables import Tables, angle_grid
 
+
 # ---------------------------------------------------------------------------- errors, events
 class RunDivergedError(vlm.VLMDivergenceError):
     """A characteristic run diverged: names the run (motion, grid point) and vlm's message.
@@ -105,9 +106,14 @@ class _Failure:
     message: str
 
 
-
-def _execute(wing: vlm.Wing, run: CharacteristicRun, options: vlm.SolverOptions, separation: bool, speed: float,
-             numba_threads: int | None):
+def _execute(
+    wing: vlm.Wing,
+    run: CharacteristicRun,
+    options: vlm.SolverOptions,
+    separation: bool,
+    speed: float,
+    numba_threads: int | None,
+):
     """Worker side of one run: (RunRecord or _Failure, seconds)."""
     previous = None
     if numba_threads is not None:
@@ -121,8 +127,16 @@ def _execute(wing: vlm.Wing, run: CharacteristicRun, options: vlm.SolverOptions,
     try:
         with warnings.catch_warnings():  # the build warns once for its whole grid (_validate)
             warnings.simplefilter("ignore", vlm.OutsideValidatedRangeWarning)
-            result = vlm.simulate(wing, run.motion, travel=run.travel, separation=separation, speed=speed,
-                                  options=options, steady_tolerance=run.steady_tolerance, max_travel=run.max_travel)
+            result = vlm.simulate(
+                wing,
+                run.motion,
+                travel=run.travel,
+                separation=separation,
+                speed=speed,
+                options=options,
+                steady_tolerance=run.steady_tolerance,
+                max_travel=run.max_travel,
+            )
         outcome = RunRecord.from_result(result)
     except vlm.VLMDivergenceError as exc:
         outcome = _Failure(int(exc.step), str(exc.quantity), str(exc))
@@ -133,14 +147,17 @@ def _execute(wing: vlm.Wing, run: CharacteristicRun, options: vlm.SolverOptions,
 
 
 # ---------------------------------------------------------------------------- validation
-def _validate(wing, sigma, psi, executor, motions, options, separation, speed, workers, numba_threads, cache_dir,
-              on_run):
+def _validate(
+    wing, sigma, psi, executor, motions, options, separation, speed, workers, numba_threads, cache_dir, on_run
+):
     if not isinstance(wing, vlm.Wing):
         raise TypeError(f"wing must be a vlm.Wing (from vlm.delta_wing, ...), got {type(wing).__name__}")
     sigma, psi = angle_grid("sigma", sigma, strict=True), angle_grid("psi", psi, strict=True)
     if executor is not None and not isinstance(executor, cf.Executor):
-        raise TypeError(f"executor must be a concurrent.futures.Executor (or None for a local process pool), "
-                        f"got {type(executor).__name__}")
+        raise TypeError(
+            f"executor must be a concurrent.futures.Executor (or None for a local process pool), "
+            f"got {type(executor).__name__}"
+        )
     motions = CharacteristicMotions() if motions is None else motions
     if not isinstance(motions, CharacteristicMotions):
         raise TypeError(f"motions must be an aero.CharacteristicMotions, got {type(motions).__name__}")
@@ -166,11 +183,23 @@ def _validate(wing, sigma, psi, executor, motions, options, separation, speed, w
 
 
 # ---------------------------------------------------------------------------- the build
-def build_tables(wing: vlm.Wing, sigma, psi, executor: cf.Executor | None = None, *,
-                 motions: CharacteristicMotions | None = None, options: vlm.SolverOptions | None = None,
-                 separation: bool = True, speed: float = 1.0, cache_dir=None, progress: bool = True,
-                 workers: int | None = None, numba_threads: int | None = 1, enforce_parity: bool = True,
-                 on_run: Callable[[RunEvent], None] | None = None) -> Tables:
+def build_tables(
+    wing: vlm.Wing,
+    sigma,
+    psi,
+    executor: cf.Executor | None = None,
+    *,
+    motions: CharacteristicMotions | None = None,
+    options: vlm.SolverOptions | None = None,
+    separation: bool = True,
+    speed: float = 1.0,
+    cache_dir=None,
+    progress: bool = True,
+    workers: int | None = None,
+    numba_threads: int | None = 1,
+    enforce_parity: bool = True,
+    on_run: Callable[[RunEvent], None] | None = None,
+) -> Tables:
     """Tables of the Eq. (1) terms from VLM runs of the four characteristic motions.
 
     Per grid point: a steady run until steady (static term), steady coning at each of
@@ -245,9 +274,9 @@ def build_tables(wing: vlm.Wing, sigma, psi, executor: cf.Executor | None = None
         cache_dir = os.environ.get(CACHE_ENV) or None
     elif cache_dir is False:
         cache_dir = None
-    sigma, psi, motions, options, separation, speed = _validate(wing, sigma, psi, executor, motions, options,
-                                                                separation, speed, workers, numba_threads, cache_dir,
-                                                                on_run)
+    sigma, psi, motions, options, separation, speed = _validate(
+        wing, sigma, psi, executor, motions, options, separation, speed, workers, numba_threads, cache_dir, on_run
+    )
     runs, plans = plan_runs(wing, sigma, psi, motions, options, separation, speed)
     fingerprint = code_fingerprint()
     identity = _wing_identity(wing)
@@ -270,6 +299,7 @@ def build_tables(wing: vlm.Wing, sigma, psi, executor: cf.Executor | None = None
     try:
         missing = _deliver_cached(cache, runs, keys, deliver, wing, options)
         if missing:
+
             def finished(i, outcome, seconds):
                 if isinstance(outcome, _Failure):
                     raise RunDivergedError(runs[i].describe(), outcome.step, outcome.quantity, outcome.message)
@@ -286,8 +316,15 @@ def build_tables(wing: vlm.Wing, sigma, psi, executor: cf.Executor | None = None
     extracted = extract_terms(sigma, psi, runs, records, enforce_parity=enforce_parity)
     _warn_unsteady(extracted.diagnostics, sigma, psi)
     settings = _settings(wing, motions, plans, options, separation, speed, enforce_parity, len(runs), fingerprint)
-    return Tables(sigma, psi, **extracted.terms, wing=wing.describe(), moment_reference=wing.moment_reference,
-                  settings=settings, diagnostics=extracted.diagnostics)
+    return Tables(
+        sigma,
+        psi,
+        **extracted.terms,
+        wing=wing.describe(),
+        moment_reference=wing.moment_reference,
+        settings=settings,
+        diagnostics=extracted.diagnostics,
+    )
 
 
 def _deliver_cached(cache, runs, keys, deliver, wing, options) -> list:
@@ -302,8 +339,11 @@ def _deliver_cached(cache, runs, keys, deliver, wing, options) -> list:
             deliver(i, record, "cache", None)
             continue
         if why != "missing":
-            warnings.warn(f"cache entry {_entry_path(cache, key)} for the {runs[i].describe()} ignored: {why}; "
-                          f"recomputing", RuntimeWarning, stacklevel=3)
+            warnings.warn(
+                f"cache entry {_entry_path(cache, key)} for the {runs[i].describe()} ignored: {why}; recomputing",
+                RuntimeWarning,
+                stacklevel=3,
+            )
         missing.append(i)
     return missing
 
@@ -314,10 +354,13 @@ def _compute(executor, workers, numba_threads, order, runs, case, finished) -> N
     n_workers = min(workers or os.cpu_count() or 1, len(order))
     script = unguarded_main_script() if own and n_workers > 1 else None
     if script is not None:
-        warnings.warn(f"building the tables in this process, one run at a time: {script} has no "
-                      f"'if __name__ == \"__main__\":' block, and the default process pool would re-run the "
-                      f"script in every worker; put the script's work under that block to build in parallel",
-                      RuntimeWarning, stacklevel=3)
+        warnings.warn(
+            f"building the tables in this process, one run at a time: {script} has no "
+            f"'if __name__ == \"__main__\":' block, and the default process pool would re-run the "
+            f"script in every worker; put the script's work under that block to build in parallel",
+            RuntimeWarning,
+            stacklevel=3,
+        )
         own, executor = False, SerialExecutor()
     # A bounded window lets an abort cancel the runs not yet started, and makes a synchronous
     # executor run (and store) them one at a time; a foreign executor schedules them all.
@@ -342,8 +385,10 @@ def _settings(wing, motions, plans, options, separation, speed, enforce_parity, 
         "transient_chords": motions.transient_chords(separation, options),
         "pitch": plans["pitch"].to_dict(),
         "roll": plans["roll"].to_dict(),
-        "coning": {"rates": list(motions.coning_rates),
-                   "omega": [r * 2.0 * speed / wing.span for r in motions.coning_rates]},
+        "coning": {
+            "rates": list(motions.coning_rates),
+            "omega": [r * 2.0 * speed / wing.span for r in motions.coning_rates],
+        },
         "enforce_parity": bool(enforce_parity),
         "runs": n_runs,
         "code": fingerprint,
@@ -383,26 +428,45 @@ def _warn_unsteady(diag: dict, sigma, psi) -> None:
         met = diag[f"{run}/met"]
         if not np.all(met):
             where = ", ".join(f"({np.degrees(sigma[i]):g}, {np.degrees(psi[j]):g})" for i, j in zip(*np.nonzero(~met)))
-            warnings.warn(f"{int((~met).sum())} of {met.size} {run} runs stopped at max_travel without passing the "
-                          f"steady-state test (sigma, psi = {where} deg: diagnostics['{run}/met'], ['{run}/travel']); "
-                          f"their terms use the mean of the last {UNSETTLED_WINDOW:g} chords", RuntimeWarning, stacklevel=3)
+            warnings.warn(
+                f"{int((~met).sum())} of {met.size} {run} runs stopped at max_travel without passing the "
+                f"steady-state test (sigma, psi = {where} deg: diagnostics['{run}/met'], ['{run}/travel']); "
+                f"their terms use the mean of the last {UNSETTLED_WINDOW:g} chords",
+                RuntimeWarning,
+                stacklevel=3,
+            )
 
 
 # ---------------------------------------------------------------------------- command line
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m aero.build", description=main.__doc__)
     p.add_argument("--sigma-deg", type=float, nargs="+", default=[20.0, 25.0, 30.0], help="sigma grid, deg")
-    p.add_argument("--psi-deg", type=float, nargs="+", default=[0.0, 5.0, 10.0],
-                   help="psi grid, deg (>= 0 covers negative psi by parity)")
-    p.add_argument("--rows", type=int, default=vlm.DEFAULT_ROWS,
-                   help=f"chordwise rows of the AR 1 delta wing (default {vlm.DEFAULT_ROWS}; {vlm.PAPER_ROWS}: the paper's 30 panels)")
+    p.add_argument(
+        "--psi-deg",
+        type=float,
+        nargs="+",
+        default=[0.0, 5.0, 10.0],
+        help="psi grid, deg (>= 0 covers negative psi by parity)",
+    )
+    p.add_argument(
+        "--rows",
+        type=int,
+        default=vlm.DEFAULT_ROWS,
+        help=f"chordwise rows of the AR 1 delta wing (default {vlm.DEFAULT_ROWS}; {vlm.PAPER_ROWS}: the paper's 30 panels)",
+    )
     p.add_argument("--attached", action="store_true", help="no leading-edge separation")
     p.add_argument("--workers", type=int, default=None, help="processes for the VLM runs (default: all cores)")
-    p.add_argument("--cache-dir", type=Path, default=None,
-                   help="VLM run cache (default $HIALPHA_CACHE or ~/.cache/hialpha/runs)")
+    p.add_argument(
+        "--cache-dir", type=Path, default=None, help="VLM run cache (default $HIALPHA_CACHE or ~/.cache/hialpha/runs)"
+    )
     p.add_argument("--no-cache", action="store_true", help="do not read or write the run cache")
-    p.add_argument("--coning-rates", type=float, nargs="+", default=None,
-                   help="coning rates phi_dot b/2U of the coning runs (default aero.CharacteristicMotions's, 0.05)")
+    p.add_argument(
+        "--coning-rates",
+        type=float,
+        nargs="+",
+        default=None,
+        help="coning rates phi_dot b/2U of the coning runs (default aero.CharacteristicMotions's, 0.05)",
+    )
     p.add_argument("--pitch-frequency", type=float, default=None, help="reduced frequency omega b/2U")
     p.add_argument("--roll-frequency", type=float, default=None, help="reduced frequency omega b/2U")
     p.add_argument("--pitch-amplitude-deg", type=float, default=None, help="pitch oscillation amplitude, deg (< 2)")
@@ -417,11 +481,14 @@ def main(argv=None) -> int:
     """``python -m aero.build``: build tables on a grid given in degrees and save them."""
     p = _parser()
     a = p.parse_args(argv)
-    given = {"coning_rates": None if a.coning_rates is None else tuple(a.coning_rates),
-             "pitch_frequency": a.pitch_frequency, "roll_frequency": a.roll_frequency,
-             "pitch_amplitude": None if a.pitch_amplitude_deg is None else math.radians(a.pitch_amplitude_deg),
-             "roll_amplitude": None if a.roll_amplitude_deg is None else math.radians(a.roll_amplitude_deg),
-             "transient": a.transient}
+    given = {
+        "coning_rates": None if a.coning_rates is None else tuple(a.coning_rates),
+        "pitch_frequency": a.pitch_frequency,
+        "roll_frequency": a.roll_frequency,
+        "pitch_amplitude": None if a.pitch_amplitude_deg is None else math.radians(a.pitch_amplitude_deg),
+        "roll_amplitude": None if a.roll_amplitude_deg is None else math.radians(a.roll_amplitude_deg),
+        "transient": a.transient,
+    }
     if a.out:  # before the build: a bad path must not cost the whole build
         out = Path(a.out)
         parent = out.parent if str(out.parent) else Path(".")
@@ -432,10 +499,16 @@ def main(argv=None) -> int:
     start = time.perf_counter()
     try:
         motions = CharacteristicMotions(**{k: v for k, v in given.items() if v is not None})
-        tables = build_tables(vlm.delta_wing(rows=a.rows), np.radians(a.sigma_deg), np.radians(a.psi_deg),
-                              motions=motions, separation=not a.attached,
-                              cache_dir=False if a.no_cache else (a.cache_dir or default_cache_dir()),
-                              workers=a.workers, progress=not a.no_progress)
+        tables = build_tables(
+            vlm.delta_wing(rows=a.rows),
+            np.radians(a.sigma_deg),
+            np.radians(a.psi_deg),
+            motions=motions,
+            separation=not a.attached,
+            cache_dir=False if a.no_cache else (a.cache_dir or default_cache_dir()),
+            workers=a.workers,
+            progress=not a.no_progress,
+        )
     except vlm.VLMDivergenceError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 3

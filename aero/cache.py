@@ -67,8 +67,13 @@ def code_fingerprint() -> dict:
     import numba
     import scipy
 
-    return {"hialpha": code_version(), "vlm_sources": vlm_source_hash(), "numpy": np.__version__,
-            "scipy": scipy.__version__, "numba": numba.__version__}
+    return {
+        "hialpha": code_version(),
+        "vlm_sources": vlm_source_hash(),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "numba": numba.__version__,
+    }
 
 
 def _wing_identity(wing: vlm.Wing) -> dict:
@@ -79,18 +84,26 @@ def _wing_identity(wing: vlm.Wing) -> dict:
     return {"describe": wing.describe(), "lattice": h.hexdigest(), "row_chord": wing.row_chord}
 
 
-def run_key(run: CharacteristicRun, wing_identity: dict, options: vlm.SolverOptions, separation: bool, speed: float,
-            fingerprint: dict) -> str:
+def run_key(
+    run: CharacteristicRun,
+    wing_identity: dict,
+    options: vlm.SolverOptions,
+    separation: bool,
+    speed: float,
+    fingerprint: dict,
+) -> str:
     """Cache key of one run: SHA-256 (hex) of everything that determines its histories."""
-    return _sha256_json({
-        "cache_schema": CACHE_SCHEMA,
-        "code": fingerprint,
-        "wing": wing_identity,
-        "run": run.identity(),
-        "options": dataclasses.asdict(options),
-        "separation": bool(separation),
-        "speed": float(speed),
-    })
+    return _sha256_json(
+        {
+            "cache_schema": CACHE_SCHEMA,
+            "code": fingerprint,
+            "wing": wing_identity,
+            "run": run.identity(),
+            "options": dataclasses.asdict(options),
+            "separation": bool(separation),
+            "speed": float(speed),
+        }
+    )
 
 
 # ---------------------------------------------------------------------------- cache files
@@ -118,8 +131,13 @@ def store_record(cache_dir, key: str, record: RunRecord) -> Path:
     cache_dir = Path(cache_dir)
     cache_dir.mkdir(parents=True, exist_ok=True)
     payload = _payload(record)
-    arrays = dict(payload, magic=np.array(_CACHE_MAGIC), schema=np.array(CACHE_SCHEMA), key=np.array(key),
-                  checksum=np.array(_checksum(key, payload)))
+    arrays = dict(
+        payload,
+        magic=np.array(_CACHE_MAGIC),
+        schema=np.array(CACHE_SCHEMA),
+        key=np.array(key),
+        checksum=np.array(_checksum(key, payload)),
+    )
     path = _entry_path(cache_dir, key)
     write_npz_atomic(path, arrays, prefix=".tmp-run-")
     return path
@@ -141,7 +159,9 @@ def load_record(cache_dir, key: str) -> tuple[RunRecord | None, str]:
             return None, f"foreign entry (magic {str(data['magic'])!r}, schema {int(data['schema'])})"
         if str(data["key"]) != key:
             return None, f"holds another run (key {str(data['key'])[:12]}...)"
-        payload = {n: np.ascontiguousarray(data[n]) for n in ["time", "travel", "steady"] + [f"coef/{k}" for k in COEFFICIENTS]}
+        payload = {
+            n: np.ascontiguousarray(data[n]) for n in ["time", "travel", "steady"] + [f"coef/{k}" for k in COEFFICIENTS]
+        }
         if _checksum(key, payload) != str(data["checksum"]):
             return None, "checksum mismatch"
     except KeyError as exc:
@@ -152,8 +172,12 @@ def load_record(cache_dir, key: str) -> tuple[RunRecord | None, str]:
     if problem:
         return None, problem
     steady = int(payload["steady"][0])
-    record = RunRecord(payload["time"], payload["travel"], {k: payload[f"coef/{k}"] for k in COEFFICIENTS},
-                       None if steady < 0 else bool(steady))
+    record = RunRecord(
+        payload["time"],
+        payload["travel"],
+        {k: payload[f"coef/{k}"] for k in COEFFICIENTS},
+        None if steady < 0 else bool(steady),
+    )
     return record, ""
 
 

@@ -125,13 +125,25 @@ class CharacteristicMotions:
         try:
             rates = tuple(rates)
         except TypeError:
-            raise ValueError(f"coning_rates must be a sequence of dimensionless rates phi_dot b/2U in (0, {MAX_CONING_RATE}], "
-                             f"got {self.coning_rates!r}") from None
+            raise ValueError(
+                f"coning_rates must be a sequence of dimensionless rates phi_dot b/2U in (0, {MAX_CONING_RATE}], "
+                f"got {self.coning_rates!r}"
+            ) from None
         if not rates:
-            raise ValueError("coning_rates must hold at least one dimensionless rate phi_dot b/2U, got an empty sequence")
-        rates = tuple(_checks.real("coning_rates", r, 0.0, MAX_CONING_RATE, low_open=True,
-                                   what=" (dimensionless phi_dot b/2U; negative rates are the mirror image of psi -> -psi)")
-                      for r in rates)
+            raise ValueError(
+                "coning_rates must hold at least one dimensionless rate phi_dot b/2U, got an empty sequence"
+            )
+        rates = tuple(
+            _checks.real(
+                "coning_rates",
+                r,
+                0.0,
+                MAX_CONING_RATE,
+                low_open=True,
+                what=" (dimensionless phi_dot b/2U; negative rates are the mirror image of psi -> -psi)",
+            )
+            for r in rates
+        )
         if len(set(rates)) != len(rates):
             raise ValueError(f"coning_rates must be distinct, got {rates!r}")
         object.__setattr__(self, "coning_rates", tuple(sorted(rates)))
@@ -140,19 +152,30 @@ class CharacteristicMotions:
             hint = " rad (below the paper's 2 deg)"
             if isinstance(v, (int, float)) and not isinstance(v, bool) and 1.0 <= abs(v) < 90.0:
                 hint += "; degrees given? use numpy.radians"
-            object.__setattr__(self, name, _checks.real(name, v, 0.0, MAX_AMPLITUDE, low_open=True,
-                                                                     high_open=True, what=hint))
+            object.__setattr__(
+                self, name, _checks.real(name, v, 0.0, MAX_AMPLITUDE, low_open=True, high_open=True, what=hint)
+            )
         for name in ("pitch_frequency", "roll_frequency"):
-            object.__setattr__(self, name, _checks.real(name, getattr(self, name), 0.0, None, low_open=True,
-                                                        what=" (reduced frequency omega b/2U)"))
+            object.__setattr__(
+                self,
+                name,
+                _checks.real(
+                    name, getattr(self, name), 0.0, None, low_open=True, what=" (reduced frequency omega b/2U)"
+                ),
+            )
         if self.transient is not None:
-            object.__setattr__(self, "transient", _checks.real("transient", self.transient, 0.0, None,
-                                                               what=" chords (or None for the default)"))
+            object.__setattr__(
+                self,
+                "transient",
+                _checks.real("transient", self.transient, 0.0, None, what=" chords (or None for the default)"),
+            )
         object.__setattr__(self, "cycles", _checks.integer("cycles (the last two are compared)", self.cycles, 2))
-        object.__setattr__(self, "steady_tolerance", _checks.real("steady_tolerance", self.steady_tolerance, 0.0, None,
-                                                                             low_open=True))
-        object.__setattr__(self, "max_travel", _checks.real("max_travel", self.max_travel, 0.0, None, low_open=True,
-                                                                       what=" chords"))
+        object.__setattr__(
+            self, "steady_tolerance", _checks.real("steady_tolerance", self.steady_tolerance, 0.0, None, low_open=True)
+        )
+        object.__setattr__(
+            self, "max_travel", _checks.real("max_travel", self.max_travel, 0.0, None, low_open=True, what=" chords")
+        )
 
     def to_dict(self) -> dict:
         """JSON-friendly copy of the parameters (tables record it)."""
@@ -206,8 +229,16 @@ class OscillationPlan:
         return dataclasses.asdict(self)
 
 
-def plan_oscillation(axis: str, amplitude: float, reduced_frequency: float, transient: float, cycles: int,
-                     wing: vlm.Wing, options: vlm.SolverOptions, speed: float) -> OscillationPlan:
+def plan_oscillation(
+    axis: str,
+    amplitude: float,
+    reduced_frequency: float,
+    transient: float,
+    cycles: int,
+    wing: vlm.Wing,
+    options: vlm.SolverOptions,
+    speed: float,
+) -> OscillationPlan:
     """Put an oscillation on the time grid: a whole number of steps per period.
 
     The period of k = omega b / 2U is T = pi b / (k U); with U dt = h c (h chords per step) it
@@ -223,12 +254,23 @@ def plan_oscillation(axis: str, amplitude: float, reduced_frequency: float, tran
     exact = math.pi * b / (reduced_frequency * h * c)
     n = round(exact)
     if n < MIN_STEPS_PER_CYCLE:
-        raise ValueError(f"{axis}_frequency = {reduced_frequency!r} (omega b/2U) gives {exact:.3g} time steps per cycle at "
-                         f"U dt = {h:.4g} c; at least {MIN_STEPS_PER_CYCLE} are needed (lower the frequency or the time step)")
+        raise ValueError(
+            f"{axis}_frequency = {reduced_frequency!r} (omega b/2U) gives {exact:.3g} time steps per cycle at "
+            f"U dt = {h:.4g} c; at least {MIN_STEPS_PER_CYCLE} are needed (lower the frequency or the time step)"
+        )
     k = math.pi * b / (n * h * c)
     transient_steps = grid.steps(transient)
-    return OscillationPlan(axis, float(amplitude), float(reduced_frequency), k, 2.0 * k * speed / b, grid.dt(speed), n,
-                           transient_steps, int(cycles))
+    return OscillationPlan(
+        axis,
+        float(amplitude),
+        float(reduced_frequency),
+        k,
+        2.0 * k * speed / b,
+        grid.dt(speed),
+        n,
+        transient_steps,
+        int(cycles),
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -273,8 +315,10 @@ class CharacteristicRun:
         if self.kind == "coning":
             return f"steady coning at {where}, phi_dot b/2U = {self.rate:.6g}"
         p = self.plan
-        return (f"{self.kind} oscillation at {where}, amplitude {_deg(p.amplitude)}, k = {p.reduced_frequency:.6g}, "
-                f"{p.total_steps} steps")
+        return (
+            f"{self.kind} oscillation at {where}, amplitude {_deg(p.amplitude)}, k = {p.reduced_frequency:.6g}, "
+            f"{p.total_steps} steps"
+        )
 
     def identity(self) -> dict:
         """What determines the run besides the wing, solver and flight speed (JSON-friendly)."""
@@ -294,8 +338,15 @@ class CharacteristicRun:
         return vlm.Discretisation.resolve(wing, options).steps(travel)
 
 
-def plan_runs(wing: vlm.Wing, sigma, psi, motions: CharacteristicMotions, options: vlm.SolverOptions,
-              separation: bool, speed: float = 1.0) -> tuple[list, dict]:
+def plan_runs(
+    wing: vlm.Wing,
+    sigma,
+    psi,
+    motions: CharacteristicMotions,
+    options: vlm.SolverOptions,
+    separation: bool,
+    speed: float = 1.0,
+) -> tuple[list, dict]:
     """Every run of a build, in grid order, and the resolved oscillation plans.
 
     Parameters
@@ -318,10 +369,12 @@ def plan_runs(wing: vlm.Wing, sigma, psi, motions: CharacteristicMotions, option
     """
     transient = motions.transient_chords(separation, options)
     plans = {
-        "pitch": plan_oscillation("pitch", motions.pitch_amplitude, motions.pitch_frequency, transient, motions.cycles,
-                                  wing, options, speed),
-        "roll": plan_oscillation("roll", motions.roll_amplitude, motions.roll_frequency, transient, motions.cycles,
-                                 wing, options, speed),
+        "pitch": plan_oscillation(
+            "pitch", motions.pitch_amplitude, motions.pitch_frequency, transient, motions.cycles, wing, options, speed
+        ),
+        "roll": plan_oscillation(
+            "roll", motions.roll_amplitude, motions.roll_frequency, transient, motions.cycles, wing, options, speed
+        ),
     }
     h = options.chords_per_step(wing)
     rate_scale = 2.0 * speed / wing.span  # rad/s per unit phi_dot b/2U
@@ -329,16 +382,31 @@ def plan_runs(wing: vlm.Wing, sigma, psi, motions: CharacteristicMotions, option
     for i, s0 in enumerate(np.asarray(sigma, dtype=float)):
         for j, p0 in enumerate(np.asarray(psi, dtype=float)):
             s0, p0 = float(s0), float(p0)
-            common = {"index": (i, j), "sigma0": s0, "psi0": p0, "steady_tolerance": motions.steady_tolerance,
-                      "max_travel": motions.max_travel}
+            common = {
+                "index": (i, j),
+                "sigma0": s0,
+                "psi0": p0,
+                "steady_tolerance": motions.steady_tolerance,
+                "max_travel": motions.max_travel,
+            }
             runs.append(CharacteristicRun("steady", motion=vlm.Steady(s0, p0), travel=None, **common))
             for rate in motions.coning_rates:
-                runs.append(CharacteristicRun("coning", motion=vlm.Coning(s0, p0, rate * rate_scale), travel=None,
-                                              rate=rate, **common))
+                runs.append(
+                    CharacteristicRun(
+                        "coning", motion=vlm.Coning(s0, p0, rate * rate_scale), travel=None, rate=rate, **common
+                    )
+                )
             for axis, motion_type in (("pitch", vlm.PitchOscillation), ("roll", vlm.RollOscillation)):
                 p = plans[axis]
-                runs.append(CharacteristicRun(axis, motion=motion_type(s0, p0, p.amplitude, p.omega),
-                                              travel=p.total_steps * h, plan=p, **common))
+                runs.append(
+                    CharacteristicRun(
+                        axis,
+                        motion=motion_type(s0, p0, p.amplitude, p.omega),
+                        travel=p.total_steps * h,
+                        plan=p,
+                        **common,
+                    )
+                )
     return runs, plans
 
 
@@ -366,8 +434,12 @@ class RunRecord:
 
     @classmethod
     def from_result(cls, result: vlm.VLMResult) -> RunRecord:
-        return cls(np.asarray(result.time, dtype=float), np.asarray(result.travel, dtype=float),
-                   {k: np.asarray(result.coefficients[k], dtype=float) for k in COEFFICIENTS}, result.steady)
+        return cls(
+            np.asarray(result.time, dtype=float),
+            np.asarray(result.travel, dtype=float),
+            {k: np.asarray(result.coefficients[k], dtype=float) for k in COEFFICIENTS},
+            result.steady,
+        )
 
     def final(self, k: str) -> float:
         return float(self.coefficients[k][-1])

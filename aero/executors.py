@@ -44,6 +44,7 @@ def _exit_with_parent(parent: int, interval: float = PARENT_POLL_SECONDS) -> thr
     *thread* that started the worker ends, and a pool starts its workers from whichever thread
     submits, so a pool shared between threads would lose workers while its process lives.
     """
+
     def watch():
         while os.getppid() == parent:
             time.sleep(interval)
@@ -137,8 +138,12 @@ def default_executor(workers: int | None = None, numba_threads: int = 1) -> Work
     one for a script that does not (:func:`unguarded_main_script`).
     """
     workers = (os.cpu_count() or 1) if workers is None else workers
-    return WorkerPool(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                      initializer=_init_worker, initargs=(numba_threads, os.getpid()))
+    return WorkerPool(
+        max_workers=workers,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=_init_worker,
+        initargs=(numba_threads, os.getpid()),
+    )
 
 
 def unguarded_main_script() -> str | None:

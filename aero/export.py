@@ -60,8 +60,10 @@ def _scipy_io():
     try:
         import scipy.io
     except ImportError:  # pragma: no cover - scipy is a core dependency
-        raise ImportError("MATLAB export needs scipy: install it with `pip install scipy` "
-                          "(or `pip install -e .`, which depends on it)") from None
+        raise ImportError(
+            "MATLAB export needs scipy: install it with `pip install scipy` "
+            "(or `pip install -e .`, which depends on it)"
+        ) from None
     return scipy.io
 
 
@@ -80,9 +82,11 @@ def _csv_metadata_lines(tables: Tables) -> list:
     """The leading comment lines of the tables CSV: a title, then ``# <key>: <JSON>`` per header entry."""
     header = tables.header()
     n = len(header)
-    title = (f"# {header['schema']} written by aero.export.tables_to_csv: {n} metadata lines follow, then "
-             f"the column header; numpy.loadtxt(path, delimiter=',', skiprows={n + 2}) or "
-             "pandas.read_csv(path, comment='#') read the numbers")
+    title = (
+        f"# {header['schema']} written by aero.export.tables_to_csv: {n} metadata lines follow, then "
+        f"the column header; numpy.loadtxt(path, delimiter=',', skiprows={n + 2}) or "
+        "pandas.read_csv(path, comment='#') read the numbers"
+    )
     return [title] + [f"# {k}: {json.dumps(v, default=float)}" for k, v in header.items()]
 
 
@@ -147,8 +151,10 @@ def tables_from_csv(path) -> dict:
             elif line.strip():
                 lines.append(line)
     if "schema" in metadata and (metadata["schema"] != SCHEMA or metadata.get("schema_version") != SCHEMA_VERSION):
-        raise ValueError(f"{path}: schema {metadata['schema']!r} version {metadata.get('schema_version')!r}; this "
-                         f"code reads {SCHEMA!r} version {SCHEMA_VERSION}")
+        raise ValueError(
+            f"{path}: schema {metadata['schema']!r} version {metadata.get('schema_version')!r}; this "
+            f"code reads {SCHEMA!r} version {SCHEMA_VERSION}"
+        )
     rows = list(csv.reader(lines))
     if not rows:
         raise ValueError(f"{path}: empty file")
@@ -183,8 +189,10 @@ def tables_to_mat(tables: Tables, path) -> None:
     """
     sio = _scipy_io()
     _folder_of(path)
-    data = {"sigma_rad": np.asarray(tables.sigma, dtype=float).reshape(-1, 1),
-            "psi_rad": np.asarray(tables.psi, dtype=float).reshape(-1, 1)}
+    data = {
+        "sigma_rad": np.asarray(tables.sigma, dtype=float).reshape(-1, 1),
+        "psi_rad": np.asarray(tables.psi, dtype=float).reshape(-1, 1),
+    }
     for t in TERMS:
         for k in COEFFICIENTS:
             data[f"{t}_{k}"] = np.asarray(getattr(tables, t)[k], dtype=float)
@@ -192,9 +200,14 @@ def tables_to_mat(tables: Tables, path) -> None:
         data["diag_" + _field_name(n)] = np.asarray(a)
     header = tables.header()
     units = {"sigma_rad": "rad", "psi_rad": "rad"} | {c: TERM_UNITS[c.rsplit("_", 1)[0]] for c in table_columns()}
-    data |= {"schema": header["schema"], "version": str(tables.version),
-             "units": json.dumps(units), "coefficients": " ".join(COEFFICIENTS), "terms": " ".join(TERMS),
-             "header_json": json.dumps(header, sort_keys=True, default=float)}
+    data |= {
+        "schema": header["schema"],
+        "version": str(tables.version),
+        "units": json.dumps(units),
+        "coefficients": " ".join(COEFFICIENTS),
+        "terms": " ".join(TERMS),
+        "header_json": json.dumps(header, sort_keys=True, default=float),
+    }
     sio.savemat(os.fspath(path), data, do_compression=True)
 
 
@@ -215,9 +228,16 @@ def tables_from_mat(path) -> Tables:
     except KeyError as exc:
         raise ValueError(f"{path}: missing array {exc}") from None
     diag = {n: d["diag_" + _field_name(n)] for n in header.get("diagnostics", [])}
-    return Tables(d["sigma_rad"].reshape(-1), d["psi_rad"].reshape(-1), **terms, wing=header["wing"],
-                  moment_reference=header["moment_reference"], settings=header.get("settings", {}),
-                  diagnostics=diag, version=header.get("version", "unknown"))
+    return Tables(
+        d["sigma_rad"].reshape(-1),
+        d["psi_rad"].reshape(-1),
+        **terms,
+        wing=header["wing"],
+        moment_reference=header["moment_reference"],
+        settings=header.get("settings", {}),
+        diagnostics=diag,
+        version=header.get("version", "unknown"),
+    )
 
 
 # ---------------------------------------------------------------------------- trajectories
@@ -249,11 +269,17 @@ def trajectory_to_mat(trajectory, path) -> None:
         data[field] = np.asarray(values, dtype=float).reshape(-1, 1)
         units[field] = unit
         headers.append(header)
-    meta = {"units": units, "columns": np.array(headers, dtype=object).reshape(-1, 1),
-            "mode": trajectory.mode, "message": trajectory.message, "event": trajectory.event or "",
-            "status": int(trajectory.status), "chord_m": float(trajectory.chord),
-            "reference_speed_m_s": float(trajectory.reference_speed),
-            "info_json": json.dumps(trajectory.info, default=str, sort_keys=True)}
+    meta = {
+        "units": units,
+        "columns": np.array(headers, dtype=object).reshape(-1, 1),
+        "mode": trajectory.mode,
+        "message": trajectory.message,
+        "event": trajectory.event or "",
+        "status": int(trajectory.status),
+        "chord_m": float(trajectory.chord),
+        "reference_speed_m_s": float(trajectory.reference_speed),
+        "info_json": json.dumps(trajectory.info, default=str, sort_keys=True),
+    }
     clash = set(meta) & set(data)
     if clash:
         raise ValueError(f"trajectory columns {sorted(clash)} clash with the metadata names of the .mat file")
@@ -276,8 +302,14 @@ def trajectory_from_mat(path) -> dict:
         raise ValueError(f"{path} is not a trajectory file written by aero.export.trajectory_to_mat")
     headers = [_string(c) for c in d["columns"].reshape(-1)]
     data = {h: d[_field_name(_split_header(h)[0])].reshape(-1) for h in headers}
-    return {"columns": headers, "data": data, "mode": _string(d["mode"]), "message": _string(d["message"]),
-            "event": _string(d["event"]) or None, "status": int(d["status"].reshape(-1)[0]),
-            "chord_m": float(d["chord_m"].reshape(-1)[0]),
-            "reference_speed_m_s": float(d["reference_speed_m_s"].reshape(-1)[0]),
-            "info": json.loads(_string(d["info_json"]))}
+    return {
+        "columns": headers,
+        "data": data,
+        "mode": _string(d["mode"]),
+        "message": _string(d["message"]),
+        "event": _string(d["event"]) or None,
+        "status": int(d["status"].reshape(-1)[0]),
+        "chord_m": float(d["chord_m"].reshape(-1)[0]),
+        "reference_speed_m_s": float(d["reference_speed_m_s"].reshape(-1)[0]),
+        "info": json.loads(_string(d["info_json"])),
+    }

@@ -61,17 +61,23 @@ def fourier_integrals(values, phase) -> FourierIntegrals:
     v = np.asarray(values, dtype=float)
     th = np.asarray(phase, dtype=float)
     if v.ndim != 1 or th.shape != v.shape or v.size < 3:
-        raise ValueError(f"values and phase must be 1-D arrays of the same length >= 3, got shapes {v.shape} and {th.shape}")
+        raise ValueError(
+            f"values and phase must be 1-D arrays of the same length >= 3, got shapes {v.shape} and {th.shape}"
+        )
     if not (np.all(np.isfinite(v)) and np.all(np.isfinite(th))):
         raise ValueError("values and phase must be finite")
     n = v.size
     step = 2.0 * np.pi / n
     spacing = np.diff(th)
     if np.max(np.abs(spacing - step)) > 1e-9 * max(1.0, float(np.max(np.abs(th)))):
-        raise ValueError(f"phase must be uniform and span exactly one period: {n} samples need a spacing of 2 pi / {n} = "
-                         f"{step:.6g} rad, got spacings {spacing.min():.6g} .. {spacing.max():.6g} rad "
-                         "(choose a period of a whole number of samples)")
-    return FourierIntegrals(float(np.mean(v)), float(2.0 * np.mean(v * np.sin(th))), float(2.0 * np.mean(v * np.cos(th))))
+        raise ValueError(
+            f"phase must be uniform and span exactly one period: {n} samples need a spacing of 2 pi / {n} = "
+            f"{step:.6g} rad, got spacings {spacing.min():.6g} .. {spacing.max():.6g} rad "
+            "(choose a period of a whole number of samples)"
+        )
+    return FourierIntegrals(
+        float(np.mean(v)), float(2.0 * np.mean(v * np.sin(th))), float(2.0 * np.mean(v * np.cos(th)))
+    )
 
 
 @dataclass(frozen=True)
@@ -159,7 +165,9 @@ def coning_fit(rates, values, steady: float) -> ConingFit:
     x = np.concatenate([[0.0], np.asarray(rates, dtype=float).reshape(-1)])
     y = np.concatenate([[float(steady)], np.asarray(values, dtype=float).reshape(-1)])
     if x.size != y.size or x.size < 2:
-        raise ValueError(f"coning_fit needs as many values as rates (>= 1), got {x.size - 1} rates and {y.size - 1} values")
+        raise ValueError(
+            f"coning_fit needs as many values as rates (>= 1), got {x.size - 1} rates and {y.size - 1} values"
+        )
     if np.unique(x).size != x.size:
         raise ValueError(f"coning rates must be distinct and non-zero, got {x[1:].tolist()}")
     xm, ym = x.mean(), y.mean()
@@ -285,11 +293,17 @@ def extract_terms(sigma, psi, runs: list, records: list, enforce_parity: bool = 
         raise ValueError("extract_terms needs runs at every grid point")
 
     terms = {t: {k: np.zeros(shape) for k in COEFFICIENTS} for t in TERMS}
-    diag = {"steady/met": np.zeros(shape, dtype=bool), "steady/travel": np.zeros(shape),
-            "coning/met": np.zeros(shape, dtype=bool), "coning/travel": np.zeros(shape)}
+    diag = {
+        "steady/met": np.zeros(shape, dtype=bool),
+        "steady/travel": np.zeros(shape),
+        "coning/met": np.zeros(shape, dtype=bool),
+        "coning/travel": np.zeros(shape),
+    }
     n_rates = None
-    osc = {m: {q: {k: np.zeros(shape) for k in COEFFICIENTS} for q in ("mean", "slope", "change", "drift")}
-           for m in ("pitch", "roll")}
+    osc = {
+        m: {q: {k: np.zeros(shape) for k in COEFFICIENTS} for q in ("mean", "slope", "change", "drift")}
+        for m in ("pitch", "roll")
+    }
     coning_quality = {q: {k: np.zeros(shape) for k in COEFFICIENTS} for q in ("r_squared", "residual")}
 
     for (i, j), items in sorted(by_point.items()):
@@ -297,8 +311,10 @@ def extract_terms(sigma, psi, runs: list, records: list, enforce_parity: bool = 
         for run, rec in items:
             kinds.setdefault(run.kind, []).append((run, rec))
         if set(kinds) != set(KINDS) or len(kinds["steady"]) != 1 or len(kinds["pitch"]) != 1 or len(kinds["roll"]) != 1:
-            raise ValueError(f"grid point {(i, j)} needs one steady, pitch and roll run and >= 1 coning run, got "
-                             f"{ {k: len(v) for k, v in kinds.items()} }")
+            raise ValueError(
+                f"grid point {(i, j)} needs one steady, pitch and roll run and >= 1 coning run, got "
+                f"{ {k: len(v) for k, v in kinds.items()} }"
+            )
         _, steady = kinds["steady"][0]
         coning = sorted(kinds["coning"], key=lambda rr: rr[0].rate)
         n_rates = len(coning) if n_rates is None else n_rates
@@ -365,8 +381,10 @@ def summarize_diagnostics(diagnostics: dict) -> str:
         if f"{run}/met" in d:
             met = np.asarray(d[f"{run}/met"], dtype=bool)
             travel = np.asarray(d[f"{run}/travel"], dtype=float)
-            lines.append(f"{run} runs: steady-state test met at {int(met.sum())} of {met.size} points; "
-                         f"travel {travel.min():.3g} .. {travel.max():.3g} chords")
+            lines.append(
+                f"{run} runs: steady-state test met at {int(met.sum())} of {met.size} points; "
+                f"travel {travel.min():.3g} .. {travel.max():.3g} chords"
+            )
     for m in ("pitch", "roll"):
         parts = []
         for k in COEFFICIENTS:
@@ -375,16 +393,24 @@ def summarize_diagnostics(diagnostics: dict) -> str:
                 parts.append(f"{k} {np.nanmax(np.abs(d[name])):.3g}")
         if parts:
             lines.append(f"{m}: largest cycle-to-cycle change of the rate term: " + ", ".join(parts))
-        parts = [f"{k} {np.nanmax(np.abs(d[f'{m}/mean_error/{k}'])):.3g}" for k in COEFFICIENTS if f"{m}/mean_error/{k}" in d]
+        parts = [
+            f"{k} {np.nanmax(np.abs(d[f'{m}/mean_error/{k}'])):.3g}" for k in COEFFICIENTS if f"{m}/mean_error/{k}" in d
+        ]
         if parts:
             lines.append(f"{m}: largest |mean - steady|: " + ", ".join(parts))
-        parts = [f"{k} {np.nanmax(np.abs(d[f'{m}/slope_error/{k}'])):.3g}" for k in COEFFICIENTS if f"{m}/slope_error/{k}" in d]
+        parts = [
+            f"{k} {np.nanmax(np.abs(d[f'{m}/slope_error/{k}'])):.3g}"
+            for k in COEFFICIENTS
+            if f"{m}/slope_error/{k}" in d
+        ]
         if parts:
             lines.append(f"{m}: largest |in-phase slope - finite-difference slope| (per rad): " + ", ".join(parts))
     parity = {n: np.nanmax(np.abs(a)) for n, a in d.items() if n.startswith("parity/") and np.any(np.isfinite(a))}
     if parity:
         worst = sorted(parity.items(), key=lambda kv: -kv[1])[:4]
-        lines.append("parity residuals (raw, before enforcement), largest: " + ", ".join(f"{n[7:]} {v:.3g}" for n, v in worst))
+        lines.append(
+            "parity residuals (raw, before enforcement), largest: " + ", ".join(f"{n[7:]} {v:.3g}" for n, v in worst)
+        )
     for name in sorted(n for n in d if n.startswith("coning/r_squared/")):
         lines.append(f"coning linearity {name[17:]}: R^2 min {np.nanmin(d[name]):.6g}")
     return "\n".join(lines)

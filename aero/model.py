@@ -101,13 +101,19 @@ class ModelOptions:
             if isinstance(self.max_rate, bool) or not isinstance(self.max_rate, (int, float)):
                 raise TypeError(f"max_rate must be a positive number (rate b/2U) or None, got {self.max_rate!r}")
             if not (math.isfinite(self.max_rate) and self.max_rate > 0):
-                raise ValueError(f"max_rate must be a positive finite number (rate b/2U) or None, got {self.max_rate!r}")
+                raise ValueError(
+                    f"max_rate must be a positive finite number (rate b/2U) or None, got {self.max_rate!r}"
+                )
             object.__setattr__(self, "max_rate", float(self.max_rate))
         if self.moment_reference is not None:
             if isinstance(self.moment_reference, bool) or not isinstance(self.moment_reference, (int, float)):
-                raise TypeError(f"moment_reference must be a number (x/c aft of the apex) or None, got {self.moment_reference!r}")
+                raise TypeError(
+                    f"moment_reference must be a number (x/c aft of the apex) or None, got {self.moment_reference!r}"
+                )
             if not math.isfinite(self.moment_reference):
-                raise ValueError(f"moment_reference must be finite (x/c aft of the apex), got {self.moment_reference!r}")
+                raise ValueError(
+                    f"moment_reference must be finite (x/c aft of the apex), got {self.moment_reference!r}"
+                )
             object.__setattr__(self, "moment_reference", float(self.moment_reference))
 
 
@@ -145,8 +151,12 @@ def transfer_moments(coefficients, from_reference, to_reference, *, span, root_c
     missing = [k for k in COEFFICIENTS if k not in coefficients]
     if missing:
         raise ValueError(f"coefficients must hold {COEFFICIENTS}, missing {missing}")
-    for name, v in (("from_reference", from_reference), ("to_reference", to_reference),
-                    ("span", span), ("root_chord", root_chord)):
+    for name, v in (
+        ("from_reference", from_reference),
+        ("to_reference", to_reference),
+        ("span", span),
+        ("root_chord", root_chord),
+    ):
         _checks.real(name, v)
     if span <= 0 or root_chord <= 0:
         raise ValueError(f"span and root_chord must be positive, got span = {span!r}, root_chord = {root_chord!r}")
@@ -172,15 +182,30 @@ def transfer_tables(tables: Tables, moment_reference: float) -> Tables:
     ref = _checks.real("moment_reference", moment_reference, what=" (x/c aft of the apex)")
     if ref == tables.moment_reference:
         return tables
-    terms = {t: transfer_moments(tables.term(t), tables.moment_reference, ref,
-                                 span=tables.span, root_chord=tables.root_chord) for t in TERMS}
+    terms = {
+        t: transfer_moments(
+            tables.term(t), tables.moment_reference, ref, span=tables.span, root_chord=tables.root_chord
+        )
+        for t in TERMS
+    }
     settings = dict(tables.settings)
     origin = settings.pop("moment_transfer", {}).get("from", tables.moment_reference)
     if origin != ref:
-        settings["moment_transfer"] = {"from": origin, "to": ref,
-                                       "rate_terms": "transferred like static loads (approximation)"}
-    return Tables(tables.sigma, tables.psi, **terms, wing=tables.wing, moment_reference=ref,
-                  settings=settings, diagnostics=tables.diagnostics, version=tables.version)
+        settings["moment_transfer"] = {
+            "from": origin,
+            "to": ref,
+            "rate_terms": "transferred like static loads (approximation)",
+        }
+    return Tables(
+        tables.sigma,
+        tables.psi,
+        **terms,
+        wing=tables.wing,
+        moment_reference=ref,
+        settings=settings,
+        diagnostics=tables.diagnostics,
+        version=tables.version,
+    )
 
 
 # ---------------------------------------------------------------------------- casadi model
@@ -214,8 +239,9 @@ def _build_function(tables: Tables, interpolation: str):
         if interpolation == "linear":
             interp = ca.interpolant("tables", "linear", g, flat)
         else:
-            interp = ca.interpolant("tables", "bspline", g, flat,
-                                    {"degree": [_degrees(grids[a].size, "spline") for a in axes]})
+            interp = ca.interpolant(
+                "tables", "bspline", g, flat, {"degree": [_degrees(grids[a].size, "spline") for a in axes]}
+            )
         terms = ca.reshape(interp(ca.vertcat(*coords)), len(COEFFICIENTS), len(TERMS))
     else:
         terms = ca.reshape(ca.DM(values.reshape(-1)), len(COEFFICIENTS), len(TERMS))
@@ -277,12 +303,20 @@ class TobakSchiffModel:
     Picklable: a pickle holds the tables and options, and the Function is rebuilt on load.
     """
 
-    def __init__(self, tables: Tables, *, out_of_range: str = "raise", moment_reference: float | None = None,
-                 interpolation: str = "spline", max_rate: float | None = DEFAULT_MAX_RATE):
+    def __init__(
+        self,
+        tables: Tables,
+        *,
+        out_of_range: str = "raise",
+        moment_reference: float | None = None,
+        interpolation: str = "spline",
+        max_rate: float | None = DEFAULT_MAX_RATE,
+    ):
         if not isinstance(tables, Tables):
             raise TypeError(f"tables must be aero.Tables, got {type(tables).__name__}")
-        self._options = ModelOptions(out_of_range=out_of_range, interpolation=interpolation,
-                                     max_rate=max_rate, moment_reference=moment_reference)
+        self._options = ModelOptions(
+            out_of_range=out_of_range, interpolation=interpolation, max_rate=max_rate, moment_reference=moment_reference
+        )
         self._source = tables
         moved = tables if moment_reference is None else transfer_tables(tables, self._options.moment_reference)
         self._tables = moved.mirrored()
@@ -356,9 +390,11 @@ class TobakSchiffModel:
 
     def __repr__(self):
         s, p = np.degrees(self._tables.sigma), np.degrees(self._tables.psi)
-        return (f"TobakSchiffModel(sigma {s[0]:.4g}..{s[-1]:.4g} deg x {s.size}, psi {p[0]:.4g}..{p[-1]:.4g} deg "
-                f"x {p.size}, degrees {self.degrees}, moment_reference {self.moment_reference:.4g}, "
-                f"out_of_range={self._options.out_of_range!r}, max_rate={self._options.max_rate!r})")
+        return (
+            f"TobakSchiffModel(sigma {s[0]:.4g}..{s[-1]:.4g} deg x {s.size}, psi {p[0]:.4g}..{p[-1]:.4g} deg "
+            f"x {p.size}, degrees {self.degrees}, moment_reference {self.moment_reference:.4g}, "
+            f"out_of_range={self._options.out_of_range!r}, max_rate={self._options.max_rate!r})"
+        )
 
     def __reduce__(self):
         return _restore, (self._source, asdict(self._options))
@@ -399,10 +435,18 @@ class TobakSchiffModel:
         args = (sigma, psi, sigma_dot, psi_dot, phi_dot)
         lo, hi = self._fast_lo, self._fast_hi
         # fast path for an integrator: five Python (or numpy) floats, all in range
-        if (isinstance(sigma, float) and isinstance(psi, float) and isinstance(sigma_dot, float)
-                and isinstance(psi_dot, float) and isinstance(phi_dot, float)
-                and lo[0] <= sigma <= hi[0] and lo[1] <= psi <= hi[1] and lo[2] <= sigma_dot <= hi[2]
-                and lo[3] <= psi_dot <= hi[3] and lo[4] <= phi_dot <= hi[4]):
+        if (
+            isinstance(sigma, float)
+            and isinstance(psi, float)
+            and isinstance(sigma_dot, float)
+            and isinstance(psi_dot, float)
+            and isinstance(phi_dot, float)
+            and lo[0] <= sigma <= hi[0]
+            and lo[1] <= psi <= hi[1]
+            and lo[2] <= sigma_dot <= hi[2]
+            and lo[3] <= psi_dot <= hi[3]
+            and lo[4] <= phi_dot <= hi[4]
+        ):
             one = self._one
             with self._lock:
                 one.x[0, 0], one.x[1, 0], one.x[2, 0], one.x[3, 0], one.x[4, 0] = args
@@ -425,8 +469,10 @@ class TobakSchiffModel:
                 raise ValueError(f"{name} is not a regular array of numbers ({exc})") from None
             if arr.dtype.kind not in "iuf":
                 hint = " (use casadi_function() for casadi symbols)" if arr.dtype.kind == "O" else ""
-                raise TypeError(f"{name} must be a real number or an array of real numbers, got "
-                                f"{type(a).__name__} of dtype {arr.dtype}{hint}")
+                raise TypeError(
+                    f"{name} must be a real number or an array of real numbers, got "
+                    f"{type(a).__name__} of dtype {arr.dtype}{hint}"
+                )
             arrays.append(arr)
         try:
             b = np.broadcast_arrays(*arrays)
@@ -441,19 +487,23 @@ class TobakSchiffModel:
         if not finite.all():
             i = int(np.argmin(finite.all(axis=1)))
             n_bad = int((~finite[i]).sum())
-            raise ValueError(f"{INPUTS[i]} must be finite, got {float(x[i][~finite[i]][0])!r} "
-                             f"({n_bad} of {x.shape[1]} values)")
+            raise ValueError(
+                f"{INPUTS[i]} must be finite, got {float(x[i][~finite[i]][0])!r} ({n_bad} of {x.shape[1]} values)"
+            )
         low, high = self._low[:, None], self._high[:, None]
         outside = (x < low) | (x > high)
         if outside.any():
             if not self._clamp:
                 i = int(np.argmax(outside.any(axis=1)))
-                raise ValueError(self._describe(i, x[i], outside[i]) +
-                                 "; pass out_of_range='clamp' to clamp with a warning")
+                raise ValueError(
+                    self._describe(i, x[i], outside[i]) + "; pass out_of_range='clamp' to clamp with a warning"
+                )
             rows = np.flatnonzero(outside.any(axis=1))
-            warnings.warn("clamped to the model's valid box: " +
-                          "; ".join(self._describe(i, x[i], outside[i]) for i in rows),
-                          OutOfRangeWarning, stacklevel=3)
+            warnings.warn(
+                "clamped to the model's valid box: " + "; ".join(self._describe(i, x[i], outside[i]) for i in rows),
+                OutOfRangeWarning,
+                stacklevel=3,
+            )
             x = np.clip(x, low, high)
         return x, shape
 
@@ -464,10 +514,14 @@ class TobakSchiffModel:
         worst = row[np.argmax(np.where(outside, excess, -np.inf))]
         count = f"{int(outside.sum())} of {row.size} values"
         if i < 2:
-            return (f"{INPUTS[i]} = {math.degrees(worst):.6g} deg is outside the table range "
-                    f"{math.degrees(lo):.6g}..{math.degrees(hi):.6g} deg ({count})")
-        return (f"{INPUTS[i]} = {worst:.6g} (rate b/2U) is beyond max_rate = {hi:.6g} ({count}; "
-                f"max_rate=None removes the bound)")
+            return (
+                f"{INPUTS[i]} = {math.degrees(worst):.6g} deg is outside the table range "
+                f"{math.degrees(lo):.6g}..{math.degrees(hi):.6g} deg ({count})"
+            )
+        return (
+            f"{INPUTS[i]} = {worst:.6g} (rate b/2U) is beyond max_rate = {hi:.6g} ({count}; "
+            f"max_rate=None removes the bound)"
+        )
 
     def _run(self, x):
         """Evaluate the casadi Function on a (5, n) array of valid points: (6, n) array."""

@@ -89,18 +89,22 @@ def _array_digest(a: np.ndarray) -> str:
 
 def _seal(header: dict, arrays: dict) -> dict:
     """The ``checksum`` header field: a digest of each array and of each other header field."""
-    return {"algorithm": "sha256",
-            "arrays": {name: _array_digest(a) for name, a in sorted(arrays.items())},
-            "header": {key: _json_digest(value) for key, value in sorted(header.items()) if key != "checksum"}}
+    return {
+        "algorithm": "sha256",
+        "arrays": {name: _array_digest(a) for name, a in sorted(arrays.items())},
+        "header": {key: _json_digest(value) for key, value in sorted(header.items()) if key != "checksum"},
+    }
 
 
 def _seal_problems(header: dict, arrays: dict) -> list:
     """What of ``header`` and ``arrays`` does not match the file's ``checksum``, as phrases."""
     seal = header["checksum"]
-    if (not isinstance(seal, dict) or seal.get("algorithm") != "sha256"
-            or not all(isinstance(seal.get(part), dict) for part in ("arrays", "header"))):
-        return ["the checksum field is malformed (expected 'algorithm': 'sha256' and digests of "
-                "'arrays' and 'header')"]
+    if (
+        not isinstance(seal, dict)
+        or seal.get("algorithm") != "sha256"
+        or not all(isinstance(seal.get(part), dict) for part in ("arrays", "header"))
+    ):
+        return ["the checksum field is malformed (expected 'algorithm': 'sha256' and digests of 'arrays' and 'header')"]
     fields = {k: v for k, v in header.items() if k != "checksum"}
     problems = []
     for part, have, digest in (("array", arrays, _array_digest), ("header field", fields, _json_digest)):
@@ -121,8 +125,10 @@ def angle_grid(name: str, values, strict: bool = False) -> np.ndarray:
     g = _checks.increasing_grid(name, values, " (angles in radians)")
     worst = float(np.max(np.abs(g)))
     if worst > np.pi / 2 or (strict and worst == np.pi / 2):
-        raise ValueError(f"{name} grid must lie {'strictly ' if strict else ''}within +-pi/2 rad, got max |{name}| = "
-                         f"{worst:.4g} (degrees given? use numpy.radians)")
+        raise ValueError(
+            f"{name} grid must lie {'strictly ' if strict else ''}within +-pi/2 rad, got max |{name}| = "
+            f"{worst:.4g} (degrees given? use numpy.radians)"
+        )
     g.setflags(write=False)
     return g
 
@@ -172,15 +178,21 @@ class Tables:
         for term in TERMS:
             given = getattr(self, term)
             if not isinstance(given, dict) or set(given) != set(COEFFICIENTS):
-                raise ValueError(f"Tables.{term} must map each of {COEFFICIENTS} to an array, got keys {sorted(given) if isinstance(given, dict) else type(given).__name__}")
+                raise ValueError(
+                    f"Tables.{term} must map each of {COEFFICIENTS} to an array, got keys {sorted(given) if isinstance(given, dict) else type(given).__name__}"
+                )
             packed = {}
             for k in COEFFICIENTS:
                 a = np.array(given[k], dtype=float)
                 if a.shape != shape:
-                    raise ValueError(f"Tables.{term}[{k!r}] must have shape (len(sigma), len(psi)) = {shape}, got {a.shape}")
+                    raise ValueError(
+                        f"Tables.{term}[{k!r}] must have shape (len(sigma), len(psi)) = {shape}, got {a.shape}"
+                    )
                 if not np.all(np.isfinite(a)):
                     bad = np.argwhere(~np.isfinite(a))[0]
-                    raise ValueError(f"Tables.{term}[{k!r}] is not finite at sigma = {np.degrees(sigma[bad[0]]):.4g} deg, psi = {np.degrees(psi[bad[1]]):.4g} deg")
+                    raise ValueError(
+                        f"Tables.{term}[{k!r}] is not finite at sigma = {np.degrees(sigma[bad[0]]):.4g} deg, psi = {np.degrees(psi[bad[1]]):.4g} deg"
+                    )
                 a.setflags(write=False)
                 packed[k] = a
             object.__setattr__(self, term, packed)
@@ -219,7 +231,11 @@ class Tables:
         diffs = []
         for key in sorted(set(desc) | set(self.wing)):
             a, b = self.wing.get(key), desc.get(key)
-            same = np.isclose(a, b, rtol=1e-12, atol=0.0) if isinstance(a, (int, float)) and isinstance(b, (int, float)) else a == b
+            same = (
+                np.isclose(a, b, rtol=1e-12, atol=0.0)
+                if isinstance(a, (int, float)) and isinstance(b, (int, float))
+                else a == b
+            )
             if not same:
                 diffs.append(f"{key}: tables {a!r}, given {b!r}")
         if diffs:
@@ -241,9 +257,20 @@ class Tables:
             return np.concatenate([mirrored[:, :-1] if has_zero else mirrored, a], axis=1)
 
         terms = {t: {k: full(getattr(self, t)[k], PARITY[t][k]) for k in COEFFICIENTS} for t in TERMS}
-        diag = {n: np.concatenate([a[:, ::-1][:, :-1] if has_zero else a[:, ::-1], a], axis=1) for n, a in self.diagnostics.items()}
-        return Tables(self.sigma, psi, **terms, wing=self.wing, moment_reference=self.moment_reference,
-                      settings=self.settings, diagnostics=diag, version=self.version)
+        diag = {
+            n: np.concatenate([a[:, ::-1][:, :-1] if has_zero else a[:, ::-1], a], axis=1)
+            for n, a in self.diagnostics.items()
+        }
+        return Tables(
+            self.sigma,
+            psi,
+            **terms,
+            wing=self.wing,
+            moment_reference=self.moment_reference,
+            settings=self.settings,
+            diagnostics=diag,
+            version=self.version,
+        )
 
     # ------------------------------------------------------------------ files
     def header(self) -> dict:
@@ -252,8 +279,12 @@ class Tables:
             "schema_version": SCHEMA_VERSION,
             "coefficients": list(COEFFICIENTS),
             "terms": list(TERMS),
-            "units": {"sigma": "rad", "psi": "rad", "rate terms": "per unit rate b/2U",
-                      "moment_reference": "x/c aft of the apex"},
+            "units": {
+                "sigma": "rad",
+                "psi": "rad",
+                "rate terms": "per unit rate b/2U",
+                "moment_reference": "x/c aft of the apex",
+            },
             "wing": self.wing,
             "moment_reference": self.moment_reference,
             "settings": self.settings,
@@ -305,15 +336,19 @@ class Tables:
         if header.get("schema") != SCHEMA:
             raise ValueError(f"{path}: schema {header.get('schema')!r} is not {SCHEMA!r}")
         if header.get("schema_version") != SCHEMA_VERSION:
-            raise ValueError(f"{path}: schema version {header.get('schema_version')!r}; this code reads version "
-                             f"{SCHEMA_VERSION} only (rebuild the tables with this version)")
+            raise ValueError(
+                f"{path}: schema version {header.get('schema_version')!r}; this code reads version "
+                f"{SCHEMA_VERSION} only (rebuild the tables with this version)"
+            )
         arrays = {name: a for name, a in data.items() if name != "header"}
         _check_seal(path, header, arrays)
         numerics = header.get("numerics_version")
         if numerics != NUMERICS_VERSION:
-            raise ValueError(f"{path}: built with numerics version {numerics!r}, but this code computes numerics "
-                             f"version {NUMERICS_VERSION}: its terms are not what this solver gives; rebuild the "
-                             f"tables (python -m aero.build, or aero.build_tables)")
+            raise ValueError(
+                f"{path}: built with numerics version {numerics!r}, but this code computes numerics "
+                f"version {NUMERICS_VERSION}: its terms are not what this solver gives; rebuild the "
+                f"tables (python -m aero.build, or aero.build_tables)"
+            )
         _warn_other_code(path, header)
         try:
             terms = {t: {k: data[f"{t}/{k}"] for k in COEFFICIENTS} for t in TERMS}
@@ -324,20 +359,31 @@ class Tables:
             grid, wing, reference = (data["sigma"], data["psi"]), header["wing"], header["moment_reference"]
         except KeyError as exc:
             raise ValueError(f"{path}: missing {exc} (in the arrays or the header)") from None
-        return cls(*grid, **terms, wing=wing, moment_reference=reference, settings=header.get("settings", {}),
-                   diagnostics=diag, version=header.get("version", "unknown"))
+        return cls(
+            *grid,
+            **terms,
+            wing=wing,
+            moment_reference=reference,
+            settings=header.get("settings", {}),
+            diagnostics=diag,
+            version=header.get("version", "unknown"),
+        )
 
 
 def _check_seal(path, header: dict, arrays: dict) -> None:
     """Raise ValueError unless the file's arrays and header match the checksum saved with them."""
     if "checksum" not in header:
-        raise ValueError(f"{path}: no checksum: the file predates the integrity checks of aero.Tables.save and "
-                         f"cannot be trusted; rebuild the tables (python -m aero.build, or aero.build_tables) "
-                         f"and save them again")
+        raise ValueError(
+            f"{path}: no checksum: the file predates the integrity checks of aero.Tables.save and "
+            f"cannot be trusted; rebuild the tables (python -m aero.build, or aero.build_tables) "
+            f"and save them again"
+        )
     problems = _seal_problems(header, arrays)
     if problems:
-        raise ValueError(f"{path}: does not match the checksum saved with it ({'; '.join(problems)}): the file "
-                         f"was changed after aero.Tables.save wrote it; rebuild the tables or restore the file")
+        raise ValueError(
+            f"{path}: does not match the checksum saved with it ({'; '.join(problems)}): the file "
+            f"was changed after aero.Tables.save wrote it; rebuild the tables or restore the file"
+        )
 
 
 def _warn_other_code(path, header: dict) -> None:
@@ -351,6 +397,10 @@ def _warn_other_code(path, header: dict) -> None:
     if built is not None and built != running:
         differs.append(f"vlm source hash {str(built)[:12]}..., running {running[:12]}...")
     if differs:
-        warnings.warn(f"{path}: built by other code ({'; '.join(differs)}) of the same numerics version "
-                      f"{NUMERICS_VERSION}; loading it (if the solver's results changed, bump "
-                      f"aero.tables.NUMERICS_VERSION and rebuild)", UserWarning, stacklevel=3)
+        warnings.warn(
+            f"{path}: built by other code ({'; '.join(differs)}) of the same numerics version "
+            f"{NUMERICS_VERSION}; loading it (if the solver's results changed, bump "
+            f"aero.tables.NUMERICS_VERSION and rebuild)",
+            UserWarning,
+            stacklevel=3,
+        )

@@ -66,8 +66,9 @@ class ValidationCase:
 PAPER_SIGMA0 = np.radians(25.0)
 
 
-def paper_cases(wing: vlm.Wing, speed: float = 1.0, travel: float = 25.0, transient: float = 5.0,
-                sigma0: float = PAPER_SIGMA0) -> tuple[ValidationCase, ...]:
+def paper_cases(
+    wing: vlm.Wing, speed: float = 1.0, travel: float = 25.0, transient: float = 5.0, sigma0: float = PAPER_SIGMA0
+) -> tuple[ValidationCase, ...]:
     """The six complex motions of the paper's Figs. 9-14 (frequencies chosen, see the module).
 
     Parameters
@@ -91,17 +92,35 @@ def paper_cases(wing: vlm.Wing, speed: float = 1.0, travel: float = 25.0, transi
     sets = (("A", 0.10, 0.08, 0.10), ("B", 0.20, 0.14, 0.15))
     cases = []
     for i, (label, k1, k2, cone) in enumerate(sets):
-        cases.append(ValidationCase(
-            f"fig{9 + i:02d}", f"pitch and roll oscillations, set {label} (k = {k1}, {k2})",
-            vlm.CombinedMotion(sigma0, pitch, omega(k1), psi0, roll, omega(k2), 0.0), travel, transient))
+        cases.append(
+            ValidationCase(
+                f"fig{9 + i:02d}",
+                f"pitch and roll oscillations, set {label} (k = {k1}, {k2})",
+                vlm.CombinedMotion(sigma0, pitch, omega(k1), psi0, roll, omega(k2), 0.0),
+                travel,
+                transient,
+            )
+        )
     for i, (label, k1, _k2, cone) in enumerate(sets):
-        cases.append(ValidationCase(
-            f"fig{11 + i:02d}", f"pitch oscillation and coning, set {label} (k = {k1}, coning {cone})",
-            vlm.CombinedMotion(sigma0, pitch, omega(k1), 0.0, 0.0, 0.0, omega(cone)), travel, transient))
+        cases.append(
+            ValidationCase(
+                f"fig{11 + i:02d}",
+                f"pitch oscillation and coning, set {label} (k = {k1}, coning {cone})",
+                vlm.CombinedMotion(sigma0, pitch, omega(k1), 0.0, 0.0, 0.0, omega(cone)),
+                travel,
+                transient,
+            )
+        )
     for i, (label, k1, k2, cone) in enumerate(sets):
-        cases.append(ValidationCase(
-            f"fig{13 + i:02d}", f"pitch and roll oscillations and coning, set {label} (k = {k1}, {k2}, coning {cone})",
-            vlm.CombinedMotion(sigma0, pitch, omega(k1), psi0, roll, omega(k2), omega(cone)), travel, transient))
+        cases.append(
+            ValidationCase(
+                f"fig{13 + i:02d}",
+                f"pitch and roll oscillations and coning, set {label} (k = {k1}, {k2}, coning {cone})",
+                vlm.CombinedMotion(sigma0, pitch, omega(k1), psi0, roll, omega(k2), omega(cone)),
+                travel,
+                transient,
+            )
+        )
     return tuple(cases)
 
 
@@ -149,8 +168,9 @@ class Comparison:
 def model_history(model, result: vlm.VLMResult) -> dict:
     """Eq. (1) along the angles and rates of a VLM run (the same samples)."""
     scale = result.wing.span / (2.0 * result.speed)  # b / 2U: rates -> dimensionless rates
-    return model.evaluate(result.sigma, result.psi, result.sigma_dot * scale,
-                          result.psi_dot * scale, result.phi_dot * scale)
+    return model.evaluate(
+        result.sigma, result.psi, result.sigma_dot * scale, result.psi_dot * scale, result.phi_dot * scale
+    )
 
 
 def _run(wing, case, separation, speed, options):
@@ -168,13 +188,27 @@ def comparison_from_run(model, case: ValidationCase, result: vlm.VLMResult) -> C
         rms[k] = float(np.sqrt(np.mean((m - d) ** 2)))
         max_abs[k] = float(np.max(np.abs(m - d)))
         spread[k] = float(np.ptp(d))
-    return Comparison(case, result.travel, dict(result.coefficients),
-                      {k: np.asarray(v, dtype=float).reshape(-1) for k, v in predicted.items()},
-                      window, rms, max_abs, spread)
+    return Comparison(
+        case,
+        result.travel,
+        dict(result.coefficients),
+        {k: np.asarray(v, dtype=float).reshape(-1) for k, v in predicted.items()},
+        window,
+        rms,
+        max_abs,
+        spread,
+    )
 
 
-def compare(model, wing: vlm.Wing, case: ValidationCase, *, separation: bool = True, speed: float = 1.0,
-            options: vlm.SolverOptions | None = None) -> Comparison:
+def compare(
+    model,
+    wing: vlm.Wing,
+    case: ValidationCase,
+    *,
+    separation: bool = True,
+    speed: float = 1.0,
+    options: vlm.SolverOptions | None = None,
+) -> Comparison:
     """Run ``case`` directly with the VLM on ``wing`` and through ``model``; measure the difference.
 
     The VLM settings (``wing``, ``separation``, ``options``) must be those the model's tables
@@ -185,8 +219,17 @@ def compare(model, wing: vlm.Wing, case: ValidationCase, *, separation: bool = T
     return comparison_from_run(model, case, _run(wing, case, separation, speed, options))
 
 
-def compare_cases(model, wing: vlm.Wing, cases, *, executor: Executor | None = None, separation: bool = True,
-                  speed: float = 1.0, options: vlm.SolverOptions | None = None, progress: bool = True) -> list:
+def compare_cases(
+    model,
+    wing: vlm.Wing,
+    cases,
+    *,
+    executor: Executor | None = None,
+    separation: bool = True,
+    speed: float = 1.0,
+    options: vlm.SolverOptions | None = None,
+    progress: bool = True,
+) -> list:
     """:func:`compare` of ``model`` for several ``cases`` on ``wing`` (with ``separation``,
     ``speed`` and ``options`` as there); the direct runs go through ``executor`` if given,
     with a progress bar unless ``progress`` is False."""

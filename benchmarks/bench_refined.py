@@ -57,9 +57,14 @@ def time_tree(tree: str, rows: int, repeats: int, threads: int | None, options: 
     env = dict(os.environ, PYTHONPATH=tree)
     if threads:
         env["NUMBA_NUM_THREADS"] = str(threads)
-    done = subprocess.run([sys.executable, "-c", _CHILD, json.dumps([rows]), str(repeats),
-                           json.dumps(options or {})], env=env,
-                          cwd=tree, capture_output=True, text=True, check=False)
+    done = subprocess.run(
+        [sys.executable, "-c", _CHILD, json.dumps([rows]), str(repeats), json.dumps(options or {})],
+        env=env,
+        cwd=tree,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     if done.returncode:
         raise RuntimeError(f"timing in {tree} failed:\n{done.stderr[-2000:]}")
     return json.loads(done.stdout.strip().splitlines()[-1])[str(rows)]
@@ -90,13 +95,18 @@ def main(argv=None):
     results = {"baseline": baseline, "threads": args.threads, "rows": args.rows, "current": {}, "mixed": {}, "base": {}}
     with tempfile.TemporaryDirectory() as tmp:
         tree = os.path.join(tmp, "baseline")
-        subprocess.run(["git", "worktree", "add", "--detach", tree, baseline], cwd=ROOT, check=True,
-                       capture_output=True)
+        subprocess.run(
+            ["git", "worktree", "add", "--detach", tree, baseline], cwd=ROOT, check=True, capture_output=True
+        )
         try:
-            print(f"10-chord steady separated run at 20 deg, this tree against {baseline}"
-                  f" ({args.threads or 'all'} numba threads, median of {args.repeats})")
-            print(f"{'rows':>5} {'baseline s':>11} {'current s':>10} {'x':>6} {'mixed s':>8} {'x':>6}"
-                  f" {'CN baseline':>12} {'CN current':>11} {'CN mixed':>10}")
+            print(
+                f"10-chord steady separated run at 20 deg, this tree against {baseline}"
+                f" ({args.threads or 'all'} numba threads, median of {args.repeats})"
+            )
+            print(
+                f"{'rows':>5} {'baseline s':>11} {'current s':>10} {'x':>6} {'mixed s':>8} {'x':>6}"
+                f" {'CN baseline':>12} {'CN current':>11} {'CN mixed':>10}"
+            )
             for n in args.rows:
                 t0 = time.perf_counter()
                 cur = time_tree(ROOT, n, args.repeats, args.threads)
@@ -104,9 +114,12 @@ def main(argv=None):
                 base = time_tree(tree, n, args.repeats, args.threads)
                 results["current"][n], results["mixed"][n], results["base"][n] = cur, mixed, base
                 tb = base["time_s"]
-                print(f"{n:5d} {tb:11.2f} {cur['time_s']:10.2f} {tb / cur['time_s']:6.2f} {mixed['time_s']:8.2f}"
-                      f" {tb / mixed['time_s']:6.2f} {base['CN']:12.6f} {cur['CN']:11.6f} {mixed['CN']:10.6f}"
-                      f"   ({time.perf_counter() - t0:.0f} s)", flush=True)
+                print(
+                    f"{n:5d} {tb:11.2f} {cur['time_s']:10.2f} {tb / cur['time_s']:6.2f} {mixed['time_s']:8.2f}"
+                    f" {tb / mixed['time_s']:6.2f} {base['CN']:12.6f} {cur['CN']:11.6f} {mixed['CN']:10.6f}"
+                    f"   ({time.perf_counter() - t0:.0f} s)",
+                    flush=True,
+                )
         finally:
             subprocess.run(["git", "worktree", "remove", "--force", tree], cwd=ROOT, capture_output=True)
     for key, name in (("base", "baseline"), ("current", "current"), ("mixed", "current, mixed precision")):
@@ -121,8 +134,12 @@ def main(argv=None):
 
         fig, ax = plt.subplots(figsize=(5, 4))
         for key, label in (("base", f"baseline {baseline}"), ("current", "this tree"), ("mixed", "this tree, mixed")):
-            ax.loglog(args.rows, [results[key][n]["time_s"] for n in args.rows], "o-",
-                      label=f"{label} (slope {results[f'slope_{key}']:.2f})")
+            ax.loglog(
+                args.rows,
+                [results[key][n]["time_s"] for n in args.rows],
+                "o-",
+                label=f"{label} (slope {results[f'slope_{key}']:.2f})",
+            )
         ax.set_xlabel("chordwise rows")
         ax.set_ylabel("wall time of a 10-chord run (s)")
         ax.set_title("Steady separated run, 20 deg")

@@ -111,8 +111,11 @@ def _source_blocks(packed, count, block):
         r = 0.0
         for m in range(s, e):
             for end in (0, 3):
-                d = np.sqrt((packed[end, m] - centre[i, 0]) ** 2 + (packed[end + 1, m] - centre[i, 1]) ** 2
-                            + (packed[end + 2, m] - centre[i, 2]) ** 2)
+                d = np.sqrt(
+                    (packed[end, m] - centre[i, 0]) ** 2
+                    + (packed[end + 1, m] - centre[i, 1]) ** 2
+                    + (packed[end + 2, m] - centre[i, 2]) ** 2
+                )
                 r = max(r, d)
         radius[i] = r  # a segment lies in the ball round any centre that holds its two ends
     return centre, radius
@@ -137,8 +140,11 @@ def _interaction_lists(src_centre, src_radius, start, end, child, centre, half, 
         proxies = end[i] - start[i] >= min_proxy
         for j in range(cand.size):
             b = cand[j]
-            d = np.sqrt((src_centre[b, 0] - centre[i, 0]) ** 2 + (src_centre[b, 1] - centre[i, 1]) ** 2
-                        + (src_centre[b, 2] - centre[i, 2]) ** 2)
+            d = np.sqrt(
+                (src_centre[b, 0] - centre[i, 0]) ** 2
+                + (src_centre[b, 1] - centre[i, 1]) ** 2
+                + (src_centre[b, 2] - centre[i, 2]) ** 2
+            )
             if proxies and d - src_radius[b] >= radius:
                 far[n_far] = b
                 n_far += 1
@@ -188,8 +194,9 @@ def _gather(packed, count, block, idx, lo, hi):
 
 
 @nb.njit(parallel=True, **_fast)
-def _evaluate(targets, order, start, end, centre, half, packed, block, far_ptr, far_idx, near_ptr, near_idx, nodes,
-              proxy_vel, out):
+def _evaluate(
+    targets, order, start, end, centre, half, packed, block, far_ptr, far_idx, near_ptr, near_idx, nodes, proxy_vel, out
+):
     """Far segments at each node's proxies (into ``proxy_vel``), near ones at leaf targets
     (added to ``out``); ``packed`` of the working precision."""
     n_nodes = start.size
@@ -206,8 +213,9 @@ def _evaluate(targets, order, start, end, centre, half, packed, block, far_ptr, 
                 pt[0] = centre[i, 0] + half[i, 0] * nodes[a]
                 pt[1] = centre[i, 1] + half[i, 1] * nodes[b]
                 pt[2] = centre[i, 2] + half[i, 2] * nodes[c]
-                ux, uy, uz = _sum_over_segments(pt[0], pt[1], pt[2], seg[0], seg[1], seg[2], seg[3], seg[4], seg[5],
-                                                seg[6], seg[7], seg[8])
+                ux, uy, uz = _sum_over_segments(
+                    pt[0], pt[1], pt[2], seg[0], seg[1], seg[2], seg[3], seg[4], seg[5], seg[6], seg[7], seg[8]
+                )
                 proxy_vel[i, q, 0] = ux
                 proxy_vel[i, q, 1] = uy
                 proxy_vel[i, q, 2] = uz
@@ -217,7 +225,9 @@ def _evaluate(targets, order, start, end, centre, half, packed, block, far_ptr, 
                 t = order[j]
                 for k in range(3):
                     pt[k] = targets[t, k]
-                ux, uy, uz = _sum_over_segments(pt[0], pt[1], pt[2], seg[0], seg[1], seg[2], seg[3], seg[4], seg[5], seg[6], seg[7], seg[8])
+                ux, uy, uz = _sum_over_segments(
+                    pt[0], pt[1], pt[2], seg[0], seg[1], seg[2], seg[3], seg[4], seg[5], seg[6], seg[7], seg[8]
+                )
                 out[t, 0] += ux
                 out[t, 1] += uy
                 out[t, 2] += uz
@@ -280,13 +290,29 @@ def tree_velocity(targets, packed, count, out, single, order, separation, leaf_s
     order = int(order)
     src_centre, src_radius = _source_blocks(seg, count, SOURCE_BLOCK)
     far_ptr, far_idx, near_ptr, near_idx = _interaction_lists(
-        src_centre, src_radius, start, end, child, centre, half, float(separation), 2 * order**3)
+        src_centre, src_radius, start, end, child, centre, half, float(separation), 2 * order**3
+    )
     nodes = _cheb_nodes(order)
     denom = np.array([np.prod([nodes[j] - nodes[m] for m in range(nodes.size) if m != j]) for j in range(nodes.size)])
     work = np.ascontiguousarray(seg, dtype=np.float32 if single else np.float64)
     proxy_vel = np.zeros((start.size, nodes.size**3, 3))
-    _evaluate(targets, perm, start, end, centre, half, work, SOURCE_BLOCK, far_ptr, far_idx, near_ptr, near_idx, nodes,
-              proxy_vel, out)
+    _evaluate(
+        targets,
+        perm,
+        start,
+        end,
+        centre,
+        half,
+        work,
+        SOURCE_BLOCK,
+        far_ptr,
+        far_idx,
+        near_ptr,
+        near_idx,
+        nodes,
+        proxy_vel,
+        out,
+    )
     _interpolate(targets, perm, start, end, parent, child, centre, half, far_ptr, nodes, denom, proxy_vel, out)
     n_prox = nodes.size**3
     blocks = np.minimum(SOURCE_BLOCK, count - SOURCE_BLOCK * np.arange(src_radius.size))  # segments per block
@@ -308,8 +334,7 @@ def steady_wake(rows: int):
     for _ in range(round(10.0 / solver.options.chords_per_step(solver.wing))):
         solver.step(v_b, np.zeros(3))
     m = solver.n_rows
-    count = solver._pack(solver._buf.wake, m, *solver._wake_strengths(m, include_newest=True),
-                         solver.bound_core_radius)
+    count = solver._pack(solver._buf.wake, m, *solver._wake_strengths(m, include_newest=True), solver.bound_core_radius)
     targets = solver._buf.wake[1 : min(m, solver.rollup_rows) + 1].reshape(-1, 3)
     return np.ascontiguousarray(targets), np.ascontiguousarray(solver._buf.packed[:, :count])
 
@@ -327,8 +352,10 @@ def main(argv=None):
     kernels.add_packed_velocity(targets, packed, n_s, exact)
     scale = np.abs(exact).max()
     print(f"wake of {args.rows} rows: {n_t} targets x {n_s} segments = {n_t * n_s:.3g} interactions")
-    print(f"{'precision':>9} {'order':>5} {'sep':>4} {'error':>9} {'interactions':>12} {'tree ms':>8}"
-          f" {'direct ms':>9} {'speed-up':>8}")
+    print(
+        f"{'precision':>9} {'order':>5} {'sep':>4} {'error':>9} {'interactions':>12} {'tree ms':>8}"
+        f" {'direct ms':>9} {'speed-up':>8}"
+    )
     for single in (False, True):
         for order, separation in ((3, 3.0), (4, 2.5), (4, 3.0), (5, 3.0)):
             tree_velocity(targets, packed, n_s, np.zeros((n_t, 3)), single, order, separation)  # compile
@@ -344,8 +371,11 @@ def main(argv=None):
                 times["direct"].append(time.perf_counter() - t0)
             tt, td = np.median(times["tree"]), np.median(times["direct"])
             err = np.abs(out - exact).max() / scale
-            print(f"{'float32' if single else 'float64':>9} {order:5d} {separation:4.1f} {err:9.2e}"
-                  f" {work / (n_t * n_s):12.3f} {1e3 * tt:8.1f} {1e3 * td:9.1f} {td / tt:8.2f}", flush=True)
+            print(
+                f"{'float32' if single else 'float64':>9} {order:5d} {separation:4.1f} {err:9.2e}"
+                f" {work / (n_t * n_s):12.3f} {1e3 * tt:8.1f} {1e3 * td:9.1f} {td / tt:8.2f}",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

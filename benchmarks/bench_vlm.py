@@ -81,10 +81,12 @@ def median_times(fns, repeats: int, min_batch_s: float = 0.0) -> list[float]:
 
 def cpu_busy_fraction(interval: float = 0.5) -> float:
     """Fraction of all CPUs busy over ``interval`` s (from /proc/stat; NaN elsewhere)."""
+
     def read():
         with open("/proc/stat") as f:
             v = [float(x) for x in f.readline().split()[1:]]
         return sum(v), v[3] + v[4]  # total, idle + iowait
+
     try:
         t0, i0 = read()
         time.sleep(interval)
@@ -103,8 +105,6 @@ def random_segments(n_targets: int, n_segments: int, seed: int = 0):
     b = np.ascontiguousarray(a + 0.1 * rng.standard_normal((n_segments, 3)))
     gamma = rng.standard_normal(n_segments)
     return targets, a, b, gamma
-
-
 
 
 def fmt_ms(s: float) -> str:
@@ -145,13 +145,22 @@ def bench_kernel(quick: bool) -> dict:
         jobs = list(calls)
         jobs[0][1]()  # settle the thread pool at this width
         for (name, _), s in zip(jobs, median_times([j[1] for j in jobs], repeats)):
-            rows.append({"kernel": name, "threads": threads, "time_s": s, "ns_per_interaction": 1e9 * s / n_int,
-                         "interactions_per_s": n_int / s})
+            rows.append(
+                {
+                    "kernel": name,
+                    "threads": threads,
+                    "time_s": s,
+                    "ns_per_interaction": 1e9 * s / n_int,
+                    "interactions_per_s": n_int / s,
+                }
+            )
     numba.set_num_threads(MAX_THREADS)
     print(f"{P} targets x {M} segments = {n_int:.2e} interactions, core {core} m, median of {repeats}")
     print(f"{'kernel':28s} {'threads':>7s} {'ms/call':>8s} {'ns/interaction':>15s} {'interactions/s':>15s}")
     for r in rows:
-        print(f"{r['kernel']:28s} {r['threads']:7d} {fmt_ms(r['time_s'])} {r['ns_per_interaction']:15.2f} {r['interactions_per_s']:15.3e}")
+        print(
+            f"{r['kernel']:28s} {r['threads']:7d} {fmt_ms(r['time_s'])} {r['ns_per_interaction']:15.2f} {r['interactions_per_s']:15.3e}"
+        )
 
     def ns(kernel, threads):
         return next(r["ns_per_interaction"] for r in rows if r["kernel"] == kernel and r["threads"] == threads)
@@ -160,12 +169,22 @@ def bench_kernel(quick: bool) -> dict:
     ratio_1 = ns("add_velocity (production)", 1) / ns("bare_loop (reference)", 1)
     ratio_top = ns("add_velocity (production)", top) / ns("bare_loop (reference)", 1)
     speedup = ns("_velocity_parallel", 1) / ns("_velocity_parallel", top)
-    print(f"production / bare, both 1 thread:            {ratio_1:5.2f}  (target <= 2: {'met' if ratio_1 <= 2 else 'NOT met'})")
+    print(
+        f"production / bare, both 1 thread:            {ratio_1:5.2f}  (target <= 2: {'met' if ratio_1 <= 2 else 'NOT met'})"
+    )
     print(f"production ({top} threads) / bare (1 thread):    {ratio_top:5.2f}")
     print(f"_velocity_parallel speed-up, 1 -> {top} threads:   {speedup:5.2f}x")
-    result = {"targets": P, "segments": M, "core_m": core, "repeats": repeats, "rows": rows,
-              "production_over_bare_1_thread": ratio_1, "production_top_threads_over_bare_1_thread": ratio_top,
-              "parallel_speedup": speedup, "top_threads": top}
+    result = {
+        "targets": P,
+        "segments": M,
+        "core_m": core,
+        "repeats": repeats,
+        "rows": rows,
+        "production_over_bare_1_thread": ratio_1,
+        "production_top_threads_over_bare_1_thread": ratio_top,
+        "parallel_speedup": speedup,
+        "top_threads": top,
+    }
     result["crossover"] = bench_crossover(quick)
     return result
 
@@ -195,10 +214,25 @@ def bench_crossover(quick: bool) -> dict:
             kernels._velocity_serial(*kernels.soa_args(t, a, b, g, core), out)
             kernels._velocity_parallel(*kernels.soa_args(t, a, b, g, core), out)
             batch = 0.005 if quick else 0.01
-            s, p = median_times([lambda: kernels._velocity_serial(*kernels.soa_args(t, a, b, g, core), out),
-                                 lambda: kernels._velocity_parallel(*kernels.soa_args(t, a, b, g, core), out)], repeats, batch)
-            table.append({"shape": fam, "targets": P, "segments": M, "interactions": P * M, "serial_s": s, "parallel_s": p,
-                          "parallel_over_serial": p / s})
+            s, p = median_times(
+                [
+                    lambda: kernels._velocity_serial(*kernels.soa_args(t, a, b, g, core), out),
+                    lambda: kernels._velocity_parallel(*kernels.soa_args(t, a, b, g, core), out),
+                ],
+                repeats,
+                batch,
+            )
+            table.append(
+                {
+                    "shape": fam,
+                    "targets": P,
+                    "segments": M,
+                    "interactions": P * M,
+                    "serial_s": s,
+                    "parallel_s": p,
+                    "parallel_over_serial": p / s,
+                }
+            )
             print(f"{fam:16s} {P:6d} {M:8d} {P * M:9.1e} {1e6 * s:10.1f} {1e6 * p:12.1f} {p / s:8.2f}")
     crossover = {}
     for fam in families:
@@ -229,8 +263,15 @@ def bench_crossover(quick: bool) -> dict:
         xs = "none" if x is None else f"{x:,.0f} interactions"
         print(f"crossover, {fam}: {xs}: {v}")
     in_solver = bench_threshold_in_solver(quick)
-    return {"threads": threads, "repeats": repeats, "table": table, "crossover_interactions": crossover,
-            "parallel_threshold": thr, "verdict": verdicts, "in_solver": in_solver}
+    return {
+        "threads": threads,
+        "repeats": repeats,
+        "table": table,
+        "crossover_interactions": crossover,
+        "parallel_threshold": thr,
+        "verdict": verdicts,
+        "in_solver": in_solver,
+    }
 
 
 def bench_threshold_in_solver(quick: bool) -> dict:
@@ -259,8 +300,10 @@ def bench_threshold_in_solver(quick: bool) -> dict:
     finally:
         kernels.PARALLEL_THRESHOLD = saved
     med = {thr: float(np.median(v)) for thr, v in times.items()}
-    print(f"\nin the solver: {n_steps} steps of delta_wing(rows=5), separation, 25 deg (wake grows to 20 rows), "
-          f"median of {repeats}, with PARALLEL_THRESHOLD set to:")
+    print(
+        f"\nin the solver: {n_steps} steps of delta_wing(rows=5), separation, 25 deg (wake grows to 20 rows), "
+        f"median of {repeats}, with PARALLEL_THRESHOLD set to:"
+    )
     for thr in thresholds:
         name = "never threaded" if thr >= 10**15 else f"{thr:,}" + (" (current)" if thr == saved else "")
         print(f"  {name:22s} {med[thr]:7.3f} s  ({med[thr] / med[saved]:.2f} of current)")
@@ -288,16 +331,25 @@ def step_series(rows: int, options, separation: bool, n_steps: int, sigma_deg: f
                 break
             times.append(time.perf_counter() - t0)
             r = s.n_rows
-            sizes.append({"wake_rows": r, "free_nodes": r * n_q, "wake_segments": r * (n_sep + n_q), "bound_segments": n_bound})
+            sizes.append(
+                {"wake_rows": r, "free_nodes": r * n_q, "wake_segments": r * (n_sep + n_q), "bound_segments": n_bound}
+            )
         all_times.append(times)
         if info is None or len(sizes) > len(info):
             info = sizes
     n = min(len(t) for t in all_times)
     med = np.median(np.array([t[:n] for t in all_times]), axis=0)
-    return {"rows": rows, "separation": separation, "sigma_deg": sigma_deg, "n_rings": lat.n_rings,
-            "max_wake_rows": s.max_rows, "time_step_chords": options.chords_per_step(wing),
-            "steps": [dict(info[i], step=i + 1, time_s=float(med[i])) for i in range(n)], "error": error,
-            "repeats": repeats}
+    return {
+        "rows": rows,
+        "separation": separation,
+        "sigma_deg": sigma_deg,
+        "n_rings": lat.n_rings,
+        "max_wake_rows": s.max_rows,
+        "time_step_chords": options.chords_per_step(wing),
+        "steps": [dict(info[i], step=i + 1, time_s=float(med[i])) for i in range(n)],
+        "error": error,
+        "repeats": repeats,
+    }
 
 
 def bench_steps(quick: bool) -> dict:
@@ -318,19 +370,25 @@ def bench_steps(quick: bool) -> dict:
         steps = res["steps"]
         full = [st["time_s"] for st in steps if st["wake_rows"] == res["max_wake_rows"]]
         res["full_wake_time_s"] = float(np.median(full)) if full else None
-        print(f"\n{label}: {res['n_rings']} rings, U dt = {res['time_step_chords']:g} c, wake kept "
-              f"{res['max_wake_rows']} rows, separation on, median of {repeats} runs"
-              + (f"; {res['error']}" if res["error"] else ""))
+        print(
+            f"\n{label}: {res['n_rings']} rings, U dt = {res['time_step_chords']:g} c, wake kept "
+            f"{res['max_wake_rows']} rows, separation on, median of {repeats} runs"
+            + (f"; {res['error']}" if res["error"] else "")
+        )
         print(f"  {'step':>4s} {'wake rows':>9s} {'free nodes':>10s} {'segments':>9s} {'ms/step':>8s}")
         wanted = {1, 2, 5, 10, 15, 20, 30, 40, res["max_wake_rows"]}
         shown = set()
         for st in steps:
             if st["wake_rows"] in wanted and st["wake_rows"] not in shown:
                 shown.add(st["wake_rows"])
-                print(f"  {st['step']:4d} {st['wake_rows']:9d} {st['free_nodes']:10d} "
-                      f"{st['wake_segments'] + st['bound_segments']:9d} {fmt_ms(st['time_s'])}")
+                print(
+                    f"  {st['step']:4d} {st['wake_rows']:9d} {st['free_nodes']:10d} "
+                    f"{st['wake_segments'] + st['bound_segments']:9d} {fmt_ms(st['time_s'])}"
+                )
         if full:
-            print(f"  full wake ({res['max_wake_rows']} rows, {len(full)} steps): {fmt_ms(res['full_wake_time_s'])} ms/step")
+            print(
+                f"  full wake ({res['max_wake_rows']} rows, {len(full)} steps): {fmt_ms(res['full_wake_time_s'])} ms/step"
+            )
     return out
 
 
@@ -369,8 +427,14 @@ def bench_steady(quick: bool) -> dict:
             row = {"time_s": s, "steps": err.step, "travel": err.step * per, "steady": None, "error": str(err)}
             note = f"VLMDivergenceError: {err}"
         else:
-            row = {"time_s": s, "steps": int(res.travel.size), "travel": float(res.travel[-1]), "steady": res.steady,
-                   "CN": float(res.coefficients["CN"][-1]), "error": None}
+            row = {
+                "time_s": s,
+                "steps": int(res.travel.size),
+                "travel": float(res.travel[-1]),
+                "steady": res.steady,
+                "CN": float(res.coefficients["CN"][-1]),
+                "error": None,
+            }
             note = f"CN = {row['CN']:.4f}"
         row["target_met"] = err is None and bool(res.steady) and s < 1.0
         out[label] = row
@@ -379,7 +443,7 @@ def bench_steady(quick: bool) -> dict:
 
 
 # --------------------------------------------------------------------------- 4. PteraSoftware
-PTERA_SCRIPT = r'''
+PTERA_SCRIPT = r"""
 import json, sys, time
 args = json.loads(sys.argv[1])
 out = {"ok": False}
@@ -474,7 +538,7 @@ except Exception as exc:
     out["error"] = f"{type(exc).__name__}: {exc}"
     out["traceback"] = traceback.format_exc()[-3000:]
 print("@@JSON@@" + json.dumps(out))
-'''
+"""
 
 
 def ours_series(n_steps: int, threads: int, repeats: int):
@@ -500,24 +564,34 @@ def ours_series(n_steps: int, threads: int, repeats: int):
         res = vlm.simulate(wing, vlm.Steady(radians(5.0)), travel=travel, separation=False, options=opt)
         sim.append(time.perf_counter() - t0)
     numba.set_num_threads(MAX_THREADS)
-    return {"step_s": [float(x) for x in np.median(np.array(runs), axis=0)], "simulate_s": float(np.median(sim)),
-            "simulate_steps": int(res.travel.size), "CN": float(res.coefficients["CN"][-1]),
-            "CL": float(res.coefficients["CN"][-1] * np.cos(radians(5.0)) - res.coefficients["CX"][-1] * np.sin(radians(5.0))),
-            "n_rings": s.lattice.n_rings, "wake_columns": int(s.lattice.sep_parent.size)}
+    return {
+        "step_s": [float(x) for x in np.median(np.array(runs), axis=0)],
+        "simulate_s": float(np.median(sim)),
+        "simulate_steps": int(res.travel.size),
+        "CN": float(res.coefficients["CN"][-1]),
+        "CL": float(
+            res.coefficients["CN"][-1] * np.cos(radians(5.0)) - res.coefficients["CX"][-1] * np.sin(radians(5.0))
+        ),
+        "n_rings": s.lattice.n_rings,
+        "wake_columns": int(s.lattice.sep_parent.size),
+    }
 
 
 def bench_ptera(ptera_python: str | None, quick: bool) -> dict:
     header("4. PteraSoftware comparison: attached flow, delta wing AR 1, alpha 5 deg, U dt = c/5, free wake")
     if not ptera_python:
-        print("skipped: pass --ptera-python PATH (an interpreter with pterasoftware installed, e.g. /tmp/ptera-venv/bin/python)")
+        print(
+            "skipped: pass --ptera-python PATH (an interpreter with pterasoftware installed, e.g. /tmp/ptera-venv/bin/python)"
+        )
         return {"skipped": "no --ptera-python"}
     steps = [50] if quick else [50, 150]
     repeats = 1 if quick else 2
     args = {"nc": 5, "ns": 5, "tip_chord": 1e-3, "dt": 0.2, "alpha": 5.0, "steps": steps, "repeats": repeats}
     t0 = time.perf_counter()
     try:
-        proc = subprocess.run([ptera_python, "-c", PTERA_SCRIPT, json.dumps(args)], capture_output=True, text=True,
-                              timeout=600)
+        proc = subprocess.run(
+            [ptera_python, "-c", PTERA_SCRIPT, json.dumps(args)], capture_output=True, text=True, timeout=600
+        )
     except (OSError, subprocess.TimeoutExpired) as exc:
         print(f"PteraSoftware run failed: {exc}")
         return {"error": str(exc)}
@@ -525,12 +599,14 @@ def bench_ptera(ptera_python: str | None, quick: bool) -> dict:
     if not line:
         print(f"PteraSoftware run failed (exit {proc.returncode}):\n{proc.stderr[-3000:]}")
         return {"error": proc.stderr[-3000:]}
-    ptera = json.loads(line[-1][len("@@JSON@@"):])
+    ptera = json.loads(line[-1][len("@@JSON@@") :])
     if not ptera.get("ok"):
         print(f"PteraSoftware {ptera.get('version', '?')} failed: {ptera.get('error')}\n{ptera.get('traceback', '')}")
         return {"error": ptera.get("error"), "version": ptera.get("version")}
-    print(f"PteraSoftware {ptera['version']} (its numba threads: {ptera.get('numba_threads')}, kernel launches use at most "
-          f"{ptera.get('kernel_thread_ceiling')}), subprocess {time.perf_counter() - t0:.1f} s in all")
+    print(
+        f"PteraSoftware {ptera['version']} (its numba threads: {ptera.get('numba_threads')}, kernel launches use at most "
+        f"{ptera.get('kernel_thread_ceiling')}), subprocess {time.perf_counter() - t0:.1f} s in all"
+    )
     # Warm-up of ours on this case.
     ours_series(3, MAX_THREADS, 1)
     out = {"ptera_version": ptera["version"], "args": args, "cases": {}}
@@ -539,10 +615,16 @@ def bench_ptera(ptera_python: str | None, quick: bool) -> dict:
         p_steps = np.array(p["step_s"])
         res = {"ptera": p, "ours": {}}
         cl = f", CL = {p['CL']:.4f}" if p.get("CL") is not None else ""
-        print(f"\n{n} steps: PteraSoftware {p['panels']} panels (5 chordwise x 10 spanwise), wake "
-              f"{p['wake_rings'][-1]} rings at its last step; set-up {p['setup_s']:.2f} s (excluded){cl}")
-        print(f"  {'solver':28s} {'median ms/step':>14s} {'last 10 ms/step':>15s} {'run s':>7s} {'Ptera/ours (median of per-step ratios)':>40s}")
-        print(f"  {'PteraSoftware':28s} {fmt_ms(np.median(p_steps)):>14s} {fmt_ms(np.median(p_steps[-11:-1])):>15s} {p['run_s']:7.2f}")
+        print(
+            f"\n{n} steps: PteraSoftware {p['panels']} panels (5 chordwise x 10 spanwise), wake "
+            f"{p['wake_rings'][-1]} rings at its last step; set-up {p['setup_s']:.2f} s (excluded){cl}"
+        )
+        print(
+            f"  {'solver':28s} {'median ms/step':>14s} {'last 10 ms/step':>15s} {'run s':>7s} {'Ptera/ours (median of per-step ratios)':>40s}"
+        )
+        print(
+            f"  {'PteraSoftware':28s} {fmt_ms(np.median(p_steps)):>14s} {fmt_ms(np.median(p_steps[-11:-1])):>15s} {p['run_s']:7.2f}"
+        )
         for threads in sorted({1, min(2, MAX_THREADS)}):
             o = ours_series(n, threads, repeats)
             o_steps = np.array(o["step_s"])
@@ -557,13 +639,19 @@ def bench_ptera(ptera_python: str | None, quick: bool) -> dict:
             o["simulate_ms_per_step"] = 1e3 * o["simulate_s"] / o["simulate_steps"]
             res["ours"][threads] = o
             label = f"ours, {threads} thread{'s' if threads > 1 else ''}"
-            print(f"  {label:28s} {fmt_ms(np.median(o_steps)):>14s} {fmt_ms(np.median(o_steps[m - 11 : m - 1])):>15s} "
-                  f"{o['simulate_s']:7.2f} {o['ratio_median']:10.2f} (last 10 steps {o['ratio_last10']:.2f})")
+            print(
+                f"  {label:28s} {fmt_ms(np.median(o_steps)):>14s} {fmt_ms(np.median(o_steps[m - 11 : m - 1])):>15s} "
+                f"{o['simulate_s']:7.2f} {o['ratio_median']:10.2f} (last 10 steps {o['ratio_last10']:.2f})"
+            )
         o = res["ours"][min(2, MAX_THREADS)]
-        print(f"  ours: {o['n_rings']} rings, {o['wake_columns']} wake columns (same wake width as Ptera's 10); "
-              f"simulate(travel={n * 0.2:g}) {o['simulate_ms_per_step']:.2f} ms/step, CN = {o['CN']:.4f}, CL = {o['CL']:.4f}")
+        print(
+            f"  ours: {o['n_rings']} rings, {o['wake_columns']} wake columns (same wake width as Ptera's 10); "
+            f"simulate(travel={n * 0.2:g}) {o['simulate_ms_per_step']:.2f} ms/step, CN = {o['CN']:.4f}, CL = {o['CL']:.4f}"
+        )
         best = max(r["ratio_median"] for r in res["ours"].values())
-        print(f"  target (ours >= 10x faster at equal wake size): {'met' if best >= 10 else 'NOT met'} (best {best:.2f}x)")
+        print(
+            f"  target (ours >= 10x faster at equal wake size): {'met' if best >= 10 else 'NOT met'} (best {best:.2f}x)"
+        )
         res["target_met"] = best >= 10
         out["cases"][n] = res
     return out
@@ -619,9 +707,15 @@ def profile_step(rows: int, options, separation: bool, sigma_deg: float, warm_st
         "other (shedding, packing in step, checks)": rest,
         "  _wake_segments packing (inside the above)": pack,
     }
-    return {"rows": rows, "separation": separation, "sigma_deg": sigma_deg, "wake_rows": s.n_rows,
-            "ms_per_step": 1e3 * total / steps, "phases_s_per_step": {k: v / steps for k, v in phases.items()},
-            "phases_fraction": {k: (v / total if total else 0.0) for k, v in phases.items()}}
+    return {
+        "rows": rows,
+        "separation": separation,
+        "sigma_deg": sigma_deg,
+        "wake_rows": s.n_rows,
+        "ms_per_step": 1e3 * total / steps,
+        "phases_s_per_step": {k: v / steps for k, v in phases.items()},
+        "phases_fraction": {k: (v / total if total else 0.0) for k, v in phases.items()},
+    }
 
 
 def bench_profile(quick: bool) -> dict:
@@ -630,7 +724,14 @@ def bench_profile(quick: bool) -> dict:
     cases = [
         ("rows=5, separation, 25 deg, full wake (20 rows)", 5, vlm.SolverOptions(), True, 25.0, 22),
         ("rows=10, separation, 25 deg, full wake (40 rows)", 10, vlm.SolverOptions(), True, 25.0, 42),
-        ("rows=5, attached, 5 deg, 100-row wake", 5, vlm.SolverOptions(time_step=0.2, wake_length=999.0), False, 5.0, 100),
+        (
+            "rows=5, attached, 5 deg, 100-row wake",
+            5,
+            vlm.SolverOptions(time_step=0.2, wake_length=999.0),
+            False,
+            5.0,
+            100,
+        ),
     ]
     out = {}
     for label, rows, opt, sep, sig, warm in cases:
@@ -663,14 +764,19 @@ def source_hashes() -> dict:
     return out
 
 
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="smaller sizes and fewer repeats (under ~2 minutes)")
     ap.add_argument("--json", metavar="OUT", help="write every figure to this JSON file")
     ap.add_argument("--ptera-python", metavar="PATH", help="interpreter with pterasoftware installed (section 4)")
-    ap.add_argument("--only", metavar="N", action="append", type=int, choices=[1, 2, 3, 4, 5],
-                    help="run only these sections (repeatable)")
+    ap.add_argument(
+        "--only",
+        metavar="N",
+        action="append",
+        type=int,
+        choices=[1, 2, 3, 4, 5],
+        help="run only these sections (repeatable)",
+    )
     args = ap.parse_args(argv)
     sections = set(args.only or [1, 2, 3, 4, 5])
 
@@ -687,15 +793,19 @@ def main(argv=None):
         "quick": args.quick,
         "vlm_sources_sha256_12": source_hashes(),
     }
-    print(f"vlm benchmarks, {meta['date']}, Python {meta['python']}, numpy {meta['numpy']}, numba {meta['numba']} "
-          f"({MAX_THREADS} threads, threading layer chosen on first parallel call), {meta['cpu_count']} CPUs, "
-          f"load average {meta['load_average_at_start'][0]:.2f}" + (", --quick" if args.quick else ""))
+    print(
+        f"vlm benchmarks, {meta['date']}, Python {meta['python']}, numpy {meta['numpy']}, numba {meta['numba']} "
+        f"({MAX_THREADS} threads, threading layer chosen on first parallel call), {meta['cpu_count']} CPUs, "
+        f"load average {meta['load_average_at_start'][0]:.2f}" + (", --quick" if args.quick else "")
+    )
     print("sources: " + ", ".join(f"{k} {v}" for k, v in meta["vlm_sources_sha256_12"].items()))
     busy = meta["cpu_busy_before_start"]
     print(f"CPUs busy before the start (other processes): {100 * busy:.0f} %")
     if busy > 0.1:
-        print("note: something else is using the CPUs: expect slow, noisy figures, especially on 2 threads "
-              "(a threaded kernel call then waits for a descheduled thread, several ms)")
+        print(
+            "note: something else is using the CPUs: expect slow, noisy figures, especially on 2 threads "
+            "(a threaded kernel call then waits for a descheduled thread, several ms)"
+        )
     results = {"meta": meta}
     if 1 in sections:
         results["kernel"] = bench_kernel(args.quick)

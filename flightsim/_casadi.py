@@ -36,16 +36,21 @@ def jit(function: ca.Function, name: str | None = None) -> ca.Function:
     issued once per call and the virtual machine is used.
     """
     if not have_compiler():
-        warnings.warn("no C compiler on the PATH: the casadi virtual machine is used (slower)", RuntimeWarning,
-                      stacklevel=2)
+        warnings.warn(
+            "no C compiler on the PATH: the casadi virtual machine is used (slower)", RuntimeWarning, stacklevel=2
+        )
         return function
     ins = [ca.MX.sym(function.name_in(i), function.sparsity_in(i)) for i in range(function.n_in())]
     outs = function(*ins)
     outs = list(outs) if isinstance(outs, (list, tuple)) else [outs]
-    return ca.Function(name or function.name() + "_jit", ins, outs,
-                       [function.name_in(i) for i in range(function.n_in())],
-                       [function.name_out(i) for i in range(function.n_out())],
-                       {"jit": True, "compiler": "shell", "jit_options": {"flags": JIT_FLAGS, "verbose": False}})
+    return ca.Function(
+        name or function.name() + "_jit",
+        ins,
+        outs,
+        [function.name_in(i) for i in range(function.n_in())],
+        [function.name_out(i) for i in range(function.n_out())],
+        {"jit": True, "compiler": "shell", "jit_options": {"flags": JIT_FLAGS, "verbose": False}},
+    )
 
 
 class Numeric:

@@ -84,8 +84,14 @@ class AeroLoads:
 def _coefficients_sym(force_b, moment_b, speed, aircraft):
     """The six coefficients (COEFFICIENTS order) of a load about the centre of mass (casadi)."""
     qs = 0.5 * aircraft.density * speed * speed * aircraft.area
-    return [force_b[0] / qs, force_b[1] / qs, -force_b[2] / qs,
-            moment_b[0] / (qs * aircraft.span), moment_b[1] / (qs * aircraft.chord), moment_b[2] / (qs * aircraft.span)]
+    return [
+        force_b[0] / qs,
+        force_b[1] / qs,
+        -force_b[2] / qs,
+        moment_b[0] / (qs * aircraft.span),
+        moment_b[1] / (qs * aircraft.chord),
+        moment_b[2] / (qs * aircraft.span),
+    ]
 
 
 class AeroBlock:
@@ -159,17 +165,24 @@ class SymbolicAero(AeroBlock):
         """
         ac = self.aircraft
         r = ca.DM(self.r_cg_to_ref_b)
-        v_ref = v_cg_b + ca.vertcat(omega_b[1] * r[2] - omega_b[2] * r[1], omega_b[2] * r[0] - omega_b[0] * r[2],
-                                    omega_b[0] * r[1] - omega_b[1] * r[0])
+        v_ref = v_cg_b + ca.vertcat(
+            omega_b[1] * r[2] - omega_b[2] * r[1],
+            omega_b[2] * r[0] - omega_b[0] * r[2],
+            omega_b[0] * r[1] - omega_b[1] * r[0],
+        )
         air = self._airdata_sym(v_ref, omega_b)
         f_wing, m_ref, c_wing = self._wing_sym(v_ref, omega_b, air)
         f_inc, m_inc, _ = ac.increment_loads_sym(v_cg_b, omega_b, u)
         force = f_wing + f_inc
         moment = transfer_sym(f_wing, m_ref, r) + m_inc
         speed = ca.sqrt(ca.sumsqr(v_cg_b))
-        return {"force_b": force, "moment_b": moment,
-                "coefficients": ca.vertcat(*_coefficients_sym(force, moment, speed, ac)),
-                "wing_coefficients": ca.vertcat(*c_wing), "airdata": ca.vertcat(*air)}
+        return {
+            "force_b": force,
+            "moment_b": moment,
+            "coefficients": ca.vertcat(*_coefficients_sym(force, moment, speed, ac)),
+            "wing_coefficients": ca.vertcat(*c_wing),
+            "airdata": ca.vertcat(*air),
+        }
 
     def loads_function(self) -> ca.Function:
         """:meth:`symbolic` as a casadi Function ``(v_cg_b, omega_b, u) -> (force_b, moment_b,
@@ -180,8 +193,9 @@ class SymbolicAero(AeroBlock):
             u = ca.SX.sym("u", len(self.control_names))
             out = self.symbolic(v, w, u)
             names = ["force_b", "moment_b", "coefficients", "wing_coefficients", "airdata"]
-            self._function = ca.Function(type(self).__name__, [v, w, u], [out[n] for n in names],
-                                         ["v_cg_b", "omega_b", "u"], names)
+            self._function = ca.Function(
+                type(self).__name__, [v, w, u], [out[n] for n in names], ["v_cg_b", "omega_b", "u"], names
+            )
             self._numeric = Numeric(self._function)
         return self._function
 
@@ -217,8 +231,13 @@ class SymbolicAero(AeroBlock):
         bad = self.range_violation(air)
         if bad:
             raise ValueError(bad)
-        return AeroLoads(force, moment, dict(zip(COEFFICIENTS, coeff.tolist())),
-                         dict(zip(COEFFICIENTS, wing.tolist())), dict(zip(AIRDATA, air.tolist())))
+        return AeroLoads(
+            force,
+            moment,
+            dict(zip(COEFFICIENTS, coeff.tolist())),
+            dict(zip(COEFFICIENTS, wing.tolist())),
+            dict(zip(AIRDATA, air.tolist())),
+        )
 
 
 class NoAero(SymbolicAero):
@@ -236,11 +255,19 @@ class NoAero(SymbolicAero):
 
     def symbolic(self, v_cg_b, omega_b, u) -> dict:
         r = ca.DM(self.r_cg_to_ref_b)
-        v_ref = v_cg_b + ca.vertcat(omega_b[1] * r[2] - omega_b[2] * r[1], omega_b[2] * r[0] - omega_b[0] * r[2],
-                                    omega_b[0] * r[1] - omega_b[1] * r[0])
+        v_ref = v_cg_b + ca.vertcat(
+            omega_b[1] * r[2] - omega_b[2] * r[1],
+            omega_b[2] * r[0] - omega_b[0] * r[2],
+            omega_b[0] * r[1] - omega_b[1] * r[0],
+        )
         zero3, zero6 = ca.DM.zeros(3), ca.DM.zeros(6)
-        return {"force_b": zero3, "moment_b": zero3, "coefficients": zero6, "wing_coefficients": zero6,
-                "airdata": ca.vertcat(*self._airdata_sym(v_ref, omega_b))}
+        return {
+            "force_b": zero3,
+            "moment_b": zero3,
+            "coefficients": zero6,
+            "wing_coefficients": zero6,
+            "airdata": ca.vertcat(*self._airdata_sym(v_ref, omega_b)),
+        }
 
 
 class TableAero(SymbolicAero):
@@ -269,25 +296,37 @@ class TableAero(SymbolicAero):
     psi in [-pi/2, pi/2] (:mod:`flightsim.airdata`).
     """
 
-    def __init__(self, model_or_tables, aircraft: Aircraft, *, sigma_floor: float = SIGMA_FLOOR,
-                 interpolation: str = "spline", max_rate: float | None = aero.model.DEFAULT_MAX_RATE):
+    def __init__(
+        self,
+        model_or_tables,
+        aircraft: Aircraft,
+        *,
+        sigma_floor: float = SIGMA_FLOOR,
+        interpolation: str = "spline",
+        max_rate: float | None = aero.model.DEFAULT_MAX_RATE,
+    ):
         if isinstance(model_or_tables, aero.Tables):
             model = aero.TobakSchiffModel(model_or_tables, interpolation=interpolation, max_rate=max_rate)
         elif isinstance(model_or_tables, aero.TobakSchiffModel):
             model = model_or_tables
         else:
-            raise TypeError(f"model_or_tables must be aero.TobakSchiffModel or aero.Tables, got "
-                            f"{type(model_or_tables).__name__}")
+            raise TypeError(
+                f"model_or_tables must be aero.TobakSchiffModel or aero.Tables, got {type(model_or_tables).__name__}"
+            )
         if not isinstance(aircraft, Aircraft):
             raise TypeError(f"aircraft must be a flightsim.Aircraft, got {type(aircraft).__name__}")
         wing = model.tables.wing
         c_t = float(wing["root_chord"])
-        ratios = {"span / chord": (aircraft.span / aircraft.chord, float(wing["span"]) / c_t),
-                  "area / chord^2": (aircraft.area / aircraft.chord**2, float(wing["area"]) / c_t**2)}
+        ratios = {
+            "span / chord": (aircraft.span / aircraft.chord, float(wing["span"]) / c_t),
+            "area / chord^2": (aircraft.area / aircraft.chord**2, float(wing["area"]) / c_t**2),
+        }
         for name, (a, t) in ratios.items():
             if not math.isclose(a, t, rel_tol=1e-9):
-                raise ValueError(f"the aircraft's {name} = {a:.6g} differs from the tables' wing ({t:.6g}): "
-                                 "the coefficients belong to another planform")
+                raise ValueError(
+                    f"the aircraft's {name} = {a:.6g} differs from the tables' wing ({t:.6g}): "
+                    "the coefficients belong to another planform"
+                )
         if not (isinstance(sigma_floor, (int, float)) and 0 < sigma_floor < 0.5):
             raise ValueError(f"sigma_floor must be in (0, 0.5) rad, got {sigma_floor!r}")
         self.model = model
@@ -332,8 +371,10 @@ class TableAero(SymbolicAero):
         lo, hi = self._low[i], self._high[i]
         name = aero.model.INPUTS[i]
         if i < 2:
-            return (f"{name} = {math.degrees(x[i]):.6g} deg reached the edge of the table range "
-                    f"{math.degrees(lo):.6g}..{math.degrees(hi):.6g} deg")
+            return (
+                f"{name} = {math.degrees(x[i]):.6g} deg reached the edge of the table range "
+                f"{math.degrees(lo):.6g}..{math.degrees(hi):.6g} deg"
+            )
         return f"{name} = {x[i]:.6g} (rate b/2U) reached the model's max_rate = {hi:.6g}"
 
     def range_violation(self, airdata) -> str | None:
@@ -342,8 +383,10 @@ class TableAero(SymbolicAero):
             lo, hi = self._low[i], self._high[i]
             if not (lo - RANGE_TOLERANCE <= x[i] <= hi + RANGE_TOLERANCE):
                 if i < 2:
-                    return (f"{name} = {math.degrees(x[i]):.6g} deg is outside the table range "
-                            f"{math.degrees(lo):.6g}..{math.degrees(hi):.6g} deg")
+                    return (
+                        f"{name} = {math.degrees(x[i]):.6g} deg is outside the table range "
+                        f"{math.degrees(lo):.6g}..{math.degrees(hi):.6g} deg"
+                    )
                 return f"{name} = {x[i]:.6g} (rate b/2U) is beyond the model's max_rate = {hi:.6g}"
         return None
 

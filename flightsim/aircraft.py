@@ -78,7 +78,8 @@ def check_inertia(inertia) -> np.ndarray:
     if moments[0] + moments[1] < moments[2] - tol:
         raise ValueError(
             "inertia violates the triangle inequality: principal moments "
-            f"{moments[0]:.6g} + {moments[1]:.6g} < {moments[2]:.6g} kg m^2 (no rigid body has this inertia)")
+            f"{moments[0]:.6g} + {moments[1]:.6g} < {moments[2]:.6g} kg m^2 (no rigid body has this inertia)"
+        )
     a.setflags(write=False)
     return a
 
@@ -154,7 +155,9 @@ class Aircraft:
             raise ValueError(f"increment CD0 (friction drag) must be >= 0, got {inc['CD0']!r}")
         object.__setattr__(self, "increments", MappingProxyType(inc))
         if not isinstance(self.controls, dict | MappingProxyType):
-            raise TypeError(f"controls must be a mapping name -> {{coefficient: value}}, got {type(self.controls).__name__}")
+            raise TypeError(
+                f"controls must be a mapping name -> {{coefficient: value}}, got {type(self.controls).__name__}"
+            )
         controls = {}
         for name, derivs in self.controls.items():
             if not (isinstance(name, str) and name.isidentifier()):
@@ -191,12 +194,22 @@ class Aircraft:
         """The TOML layout of :meth:`from_dict` (keys with units)."""
         I = self.inertia
         return {
-            "name": self.name, "mass_kg": self.mass, "density_kg_m3": self.density,
-            "area_m2": self.area, "span_m": self.span, "chord_m": self.chord,
-            "cg_aft_of_apex_c": self.cg, "cg_below_wing_m": self.cg_z,
-            "inertia_kg_m2": {"Ixx": float(I[0, 0]), "Iyy": float(I[1, 1]), "Izz": float(I[2, 2]),
-                              "Ixy": float(-I[0, 1]) + 0.0, "Ixz": float(-I[0, 2]) + 0.0,
-                              "Iyz": float(-I[1, 2]) + 0.0},
+            "name": self.name,
+            "mass_kg": self.mass,
+            "density_kg_m3": self.density,
+            "area_m2": self.area,
+            "span_m": self.span,
+            "chord_m": self.chord,
+            "cg_aft_of_apex_c": self.cg,
+            "cg_below_wing_m": self.cg_z,
+            "inertia_kg_m2": {
+                "Ixx": float(I[0, 0]),
+                "Iyy": float(I[1, 1]),
+                "Izz": float(I[2, 2]),
+                "Ixy": float(-I[0, 1]) + 0.0,
+                "Ixz": float(-I[0, 2]) + 0.0,
+                "Iyz": float(-I[1, 2]) + 0.0,
+            },
             "increments": dict(self.increments),
             "controls": {n: dict(d) for n, d in self.controls.items()},
         }
@@ -205,8 +218,10 @@ class Aircraft:
         """TOML text that :meth:`from_toml` reads back to an equal aircraft."""
         d = self.to_dict()
         lines = [f"name = {_toml_str(d['name'])}"]
-        lines += [f"{k} = {d[k]!r}" for k in ("mass_kg", "density_kg_m3", "area_m2", "span_m", "chord_m",
-                                             "cg_aft_of_apex_c", "cg_below_wing_m")]
+        lines += [
+            f"{k} = {d[k]!r}"
+            for k in ("mass_kg", "density_kg_m3", "area_m2", "span_m", "chord_m", "cg_aft_of_apex_c", "cg_below_wing_m")
+        ]
         lines += ["", "[inertia_kg_m2]"] + [f"{k} = {v!r}" for k, v in d["inertia_kg_m2"].items()]
         lines += ["", "[increments]"] + [f"{k} = {v!r}" for k, v in d["increments"].items()]
         for n, derivs in d["controls"].items():
@@ -234,8 +249,16 @@ class Aircraft:
         values raise ValueError, values of the wrong type TypeError, naming the key and
         ``source``.
         """
-        top = {"name": "name", "mass_kg": "mass", "density_kg_m3": "density", "area_m2": "area",
-               "span_m": "span", "chord_m": "chord", "cg_aft_of_apex_c": "cg", "cg_below_wing_m": "cg_z"}
+        top = {
+            "name": "name",
+            "mass_kg": "mass",
+            "density_kg_m3": "density",
+            "area_m2": "area",
+            "span_m": "span",
+            "chord_m": "chord",
+            "cg_aft_of_apex_c": "cg",
+            "cg_below_wing_m": "cg_z",
+        }
         required = ("mass_kg", "area_m2", "span_m", "chord_m", "cg_aft_of_apex_c", "inertia_kg_m2")
         tables = ("inertia_kg_m2", "increments", "controls")
         if not isinstance(data, dict):
@@ -301,8 +324,12 @@ class Aircraft:
         speed = ca.sqrt(ca.sumsqr(v_cg_b))
         qbar_s = 0.5 * self.density * speed * speed * self.area
         scale = self.span / (2 * speed)
-        variables = {"beta": ca.asin(v_cg_b[1] / speed), "p": omega_b[0] * scale,
-                     "q": omega_b[1] * scale, "r": omega_b[2] * scale}
+        variables = {
+            "beta": ca.asin(v_cg_b[1] / speed),
+            "p": omega_b[0] * scale,
+            "q": omega_b[1] * scale,
+            "r": omega_b[2] * scale,
+        }
         dc = []
         for k in COEFFICIENTS:
             total = 0
@@ -391,20 +418,31 @@ def default_aircraft(aspect_ratio: float = 1.0, cg: float = DESIGN_CG) -> Aircra
     c = 1.0
     b = 0.5 * aspect_ratio * c
     k = 0.5 / b  # 1 for the paper's wing
-    _checks.real("cg", cg, BALLAST_AT, 2.0 / 3.0, low_open=True, high_open=True,
-                 what=" (x / c, between the ballast and the plate's centroid)")
+    _checks.real(
+        "cg",
+        cg,
+        BALLAST_AT,
+        2.0 / 3.0,
+        low_open=True,
+        high_open=True,
+        what=" (x / c, between the ballast and the plate's centroid)",
+    )
     plate = PLATE_MASS / k
     ballast = plate * (2.0 / 3.0 - cg) / (cg - BALLAST_AT)
     m = plate + ballast
     ixx = plate * b**2 / 24.0
-    iyy = (plate * c**2 / 18.0 + plate * (2.0 / 3.0 - cg) ** 2 * c**2
-           + ballast * (cg - BALLAST_AT) ** 2 * c**2)
+    iyy = plate * c**2 / 18.0 + plate * (2.0 / 3.0 - cg) ** 2 * c**2 + ballast * (cg - BALLAST_AT) ** 2 * c**2
     name = "paper delta wing free-flight model (balsa plate, nose ballast, cruciform fin, elevons)"
     return Aircraft(
         name=name if aspect_ratio == 1.0 else name.replace("paper delta wing", f"AR {aspect_ratio:g} delta wing"),
         mass=m,
         inertia=inertia_tensor(ixx, iyy, ixx + iyy),
-        area=0.5 * b * c, span=b, chord=c, cg=round(cg, 12), cg_z=0.0, density=1.225,
+        area=0.5 * b * c,
+        span=b,
+        chord=c,
+        cg=round(cg, 12),
+        cg_z=0.0,
+        density=1.225,
         increments={"CD0": 0.01, "CY_beta": -0.084, "Cn_beta": 0.045 * k, "CY_r": 0.091 * k, "Cn_r": -0.049 * k * k},
         controls={"delta_e": {"CN": 0.30, "Cm": -0.30 * (ELEVON_AT - cg)}, "delta_a": {"Cl": -0.084}},
     )

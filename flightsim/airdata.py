@@ -107,8 +107,13 @@ def airdata_function(span, sigma_floor=SIGMA_FLOOR, signed=False) -> ca.Function
     """:func:`eq1_inputs_sym` as a casadi Function ``(v_ref_b[3], omega_b[3]) -> airdata[6]``."""
     v = ca.SX.sym("v_ref_b", 3)
     w = ca.SX.sym("omega_b", 3)
-    return ca.Function("airdata", [v, w], [ca.vertcat(*eq1_inputs_sym(v, w, span, sigma_floor, signed))],
-                       ["v_ref_b", "omega_b"], ["airdata"])
+    return ca.Function(
+        "airdata",
+        [v, w],
+        [ca.vertcat(*eq1_inputs_sym(v, w, span, sigma_floor, signed))],
+        ["v_ref_b", "omega_b"],
+        ["airdata"],
+    )
 
 
 def airdata(v_ref_b, omega_b, span, sigma_floor=SIGMA_FLOOR, signed=False) -> dict:

@@ -33,19 +33,34 @@ def load_aircraft(path, aspect_ratio: float = 1.0, cg: float | None = None):
 def add_table_arguments(parser, sigma_deg, psi_deg) -> None:
     """The options that choose, build and cache the Eq. (1) tables (the trim command and the
     flight scenarios), with the default grid ``sigma_deg`` x ``psi_deg`` (deg)."""
-    parser.add_argument("--cache-dir", type=Path, default=None,
-                        help="VLM run cache (default $HIALPHA_CACHE or ~/.cache/hialpha/runs)")
+    parser.add_argument(
+        "--cache-dir", type=Path, default=None, help="VLM run cache (default $HIALPHA_CACHE or ~/.cache/hialpha/runs)"
+    )
     parser.add_argument("--no-cache", action="store_true", help="do not read or write the run cache")
-    parser.add_argument("--rows", type=int, default=None,
-                        help="chordwise rows of the delta lattice (default: vlm.DEFAULT_ROWS; the paper's: vlm.PAPER_ROWS, 5)")
-    parser.add_argument("--aspect-ratio", type=float, default=1.0,
-                        help="delta wing aspect ratio (paper: 1; 0.705 is the 80 deg delta); the default aircraft "
-                             "is built for it (flightsim.default_aircraft)")
+    parser.add_argument(
+        "--rows",
+        type=int,
+        default=None,
+        help="chordwise rows of the delta lattice (default: vlm.DEFAULT_ROWS; the paper's: vlm.PAPER_ROWS, 5)",
+    )
+    parser.add_argument(
+        "--aspect-ratio",
+        type=float,
+        default=1.0,
+        help="delta wing aspect ratio (paper: 1; 0.705 is the 80 deg delta); the default aircraft "
+        "is built for it (flightsim.default_aircraft)",
+    )
     parser.add_argument("--attached", action="store_true", help="attached flow (no leading-edge separation)")
-    parser.add_argument("--table-sigma-deg", type=float, nargs="+", default=list(sigma_deg),
-                        help="sigma grid of the tables, deg")
-    parser.add_argument("--table-psi-deg", type=float, nargs="+", default=list(psi_deg),
-                        help="psi grid of the tables, deg (>= 0; covers -psi by parity)")
+    parser.add_argument(
+        "--table-sigma-deg", type=float, nargs="+", default=list(sigma_deg), help="sigma grid of the tables, deg"
+    )
+    parser.add_argument(
+        "--table-psi-deg",
+        type=float,
+        nargs="+",
+        default=list(psi_deg),
+        help="psi grid of the tables, deg (>= 0; covers -psi by parity)",
+    )
     parser.add_argument("--workers", type=int, default=None, help="processes for the VLM runs of the tables")
 
 
@@ -60,9 +75,15 @@ def build_tables_from_args(args, progress=False) -> tuple:
         raise ValueError(f"--rows must be >= 1, got {rows}")
     wing = vlm.delta_wing(args.aspect_ratio, rows=rows)
     cache_dir = False if args.no_cache else (args.cache_dir or aero.default_cache_dir())
-    tables = aero.build_tables(wing, np.radians(args.table_sigma_deg), np.radians(args.table_psi_deg),
-                               separation=not args.attached, cache_dir=cache_dir, progress=progress,
-                               workers=args.workers)
+    tables = aero.build_tables(
+        wing,
+        np.radians(args.table_sigma_deg),
+        np.radians(args.table_psi_deg),
+        separation=not args.attached,
+        cache_dir=cache_dir,
+        progress=progress,
+        workers=args.workers,
+    )
     return wing, tables
 
 

@@ -54,24 +54,40 @@ OK, TRIM_FAILED, BAD_INPUT = 0, 1, 2
 RIGS = ("free-flight", "free-to-roll", "free-to-pitch")
 #: Sources of ``derivatives --source``.
 DERIVATIVE_SOURCES = ("vlm", "tables")
+
+
 def _parser():
     p = argparse.ArgumentParser(prog="python -m flightsim", description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
-    t = sub.add_parser("trim", help="trim an aircraft and print its modes",
-                       description="Trim an aircraft at sigma (free flight or a one-axis rig) and print its modes.")
-    t.add_argument("--aircraft", type=Path, default=None, help="aircraft TOML file (default flightsim.default_aircraft())")
-    t.add_argument("--cg", type=float, default=None,
-                   help="centre of mass, x / c aft of the apex (default the aircraft's, 0.57 c for the default "
-                        "aircraft; the glide trims with it ahead of the tables' centre of pressure)")
-    t.add_argument("--sigma-deg", type=float, default=25.0,
-                   help="angle of attack (glide) or sting angle (rig), deg (default 25, the middle of the paper's range)")
+    t = sub.add_parser(
+        "trim",
+        help="trim an aircraft and print its modes",
+        description="Trim an aircraft at sigma (free flight or a one-axis rig) and print its modes.",
+    )
+    t.add_argument(
+        "--aircraft", type=Path, default=None, help="aircraft TOML file (default flightsim.default_aircraft())"
+    )
+    t.add_argument(
+        "--cg",
+        type=float,
+        default=None,
+        help="centre of mass, x / c aft of the apex (default the aircraft's, 0.57 c for the default "
+        "aircraft; the glide trims with it ahead of the tables' centre of pressure)",
+    )
+    t.add_argument(
+        "--sigma-deg",
+        type=float,
+        default=25.0,
+        help="angle of attack (glide) or sting angle (rig), deg (default 25, the middle of the paper's range)",
+    )
     t.add_argument("--rig", choices=RIGS, default="free-flight", help="free flight (glide) or a one-axis rig")
     t.add_argument("--speed", type=float, default=15.0, help="tunnel speed of a rig, m/s (default 15)")
     t.add_argument("--psi0-deg", type=float, default=0.0, help="rig: aerodynamic roll angle of the sting, deg")
     t.add_argument("--guess-deg", type=float, default=0.0, help="rig: initial guess of the rig angle, deg")
     t.add_argument("--tables", type=Path, default=None, help="tables file (aero.Tables.save); else built")
-    add_table_arguments(t.add_argument_group("table build (without --tables)"), DEFAULT_TABLE_SIGMA_DEG,
-                        DEFAULT_TABLE_PSI_DEG)
+    add_table_arguments(
+        t.add_argument_group("table build (without --tables)"), DEFAULT_TABLE_SIGMA_DEG, DEFAULT_TABLE_PSI_DEG
+    )
     t.add_argument("--json", action="store_true", help="print one JSON object")
     t.add_argument("--no-progress", action="store_true", help="no progress bar while the tables build")
     _derivatives_parser(sub)
@@ -79,43 +95,95 @@ def _parser():
 
 
 def _derivatives_parser(sub) -> None:
-    from .derivatives import DEFAULT_ANGLE_STEP, DEFAULT_MAX_TRAVEL, DEFAULT_RATE_STEP, DEFAULT_STEADY_TOLERANCE, SCALINGS
+    from .derivatives import (
+        DEFAULT_ANGLE_STEP,
+        DEFAULT_MAX_TRAVEL,
+        DEFAULT_RATE_STEP,
+        DEFAULT_STEADY_TOLERANCE,
+        SCALINGS,
+    )
 
-    d = sub.add_parser("derivatives", help="stability derivatives (AVL / DATCOM style) from the VLM or the tables",
-                       description="Stability derivatives at sigma and beta, in stability and body axes: "
-                                   "quasi-steady from steady VLM runs or implied by the Eq. (1) tables.")
+    d = sub.add_parser(
+        "derivatives",
+        help="stability derivatives (AVL / DATCOM style) from the VLM or the tables",
+        description="Stability derivatives at sigma and beta, in stability and body axes: "
+        "quasi-steady from steady VLM runs or implied by the Eq. (1) tables.",
+    )
     d.add_argument("--sigma-deg", type=float, required=True, help="resultant angle of attack, deg (alpha at beta = 0)")
     d.add_argument("--beta-deg", type=float, default=0.0, help="sideslip, deg (|beta| <= |sigma|; default 0)")
-    d.add_argument("--source", choices=DERIVATIVE_SOURCES, default="vlm",
-                   help="vlm: central differences of steady VLM runs (quasi-steady rates, as AVL); tables: the "
-                        "derivatives of the Eq. (1) model (its rate terms, see docs/flightsim.md section 15)")
-    d.add_argument("--scaling", choices=SCALINGS, default="avl",
-                   help="rates of the printed table: avl (p b/2V, q c/2V, r b/2V, c the root chord) or project "
-                        "(every rate b/2V); --json gives both")
-    d.add_argument("--moment-reference", type=float, default=None,
-                   help="moment reference and centre of the rotations, x / c aft of the apex (default 0.5, the "
-                        "solver's and the tables'; with --aircraft its centre of mass is used)")
+    d.add_argument(
+        "--source",
+        choices=DERIVATIVE_SOURCES,
+        default="vlm",
+        help="vlm: central differences of steady VLM runs (quasi-steady rates, as AVL); tables: the "
+        "derivatives of the Eq. (1) model (its rate terms, see docs/flightsim.md section 15)",
+    )
+    d.add_argument(
+        "--scaling",
+        choices=SCALINGS,
+        default="avl",
+        help="rates of the printed table: avl (p b/2V, q c/2V, r b/2V, c the root chord) or project "
+        "(every rate b/2V); --json gives both",
+    )
+    d.add_argument(
+        "--moment-reference",
+        type=float,
+        default=None,
+        help="moment reference and centre of the rotations, x / c aft of the apex (default 0.5, the "
+        "solver's and the tables'; with --aircraft its centre of mass is used)",
+    )
     v = d.add_argument_group("vlm source")
-    v.add_argument("--angle-step-deg", type=float, default=math.degrees(DEFAULT_ANGLE_STEP),
-                   help=f"central-difference step of alpha and beta, deg (default {math.degrees(DEFAULT_ANGLE_STEP):g})")
-    v.add_argument("--rate-step", type=float, default=DEFAULT_RATE_STEP,
-                   help=f"central-difference step of p, q, r in rate b/2V (default {DEFAULT_RATE_STEP:g})")
-    v.add_argument("--steady-tolerance", type=float, default=DEFAULT_STEADY_TOLERANCE,
-                   help=f"a run is steady when every coefficient varies by less than this over a chord "
-                        f"(default {DEFAULT_STEADY_TOLERANCE:g})")
-    v.add_argument("--max-travel", type=float, default=DEFAULT_MAX_TRAVEL,
-                   help=f"chords after which an unsteady run stops (its mean is used; default {DEFAULT_MAX_TRAVEL:g})")
+    v.add_argument(
+        "--angle-step-deg",
+        type=float,
+        default=math.degrees(DEFAULT_ANGLE_STEP),
+        help=f"central-difference step of alpha and beta, deg (default {math.degrees(DEFAULT_ANGLE_STEP):g})",
+    )
+    v.add_argument(
+        "--rate-step",
+        type=float,
+        default=DEFAULT_RATE_STEP,
+        help=f"central-difference step of p, q, r in rate b/2V (default {DEFAULT_RATE_STEP:g})",
+    )
+    v.add_argument(
+        "--steady-tolerance",
+        type=float,
+        default=DEFAULT_STEADY_TOLERANCE,
+        help=f"a run is steady when every coefficient varies by less than this over a chord "
+        f"(default {DEFAULT_STEADY_TOLERANCE:g})",
+    )
+    v.add_argument(
+        "--max-travel",
+        type=float,
+        default=DEFAULT_MAX_TRAVEL,
+        help=f"chords after which an unsteady run stops (its mean is used; default {DEFAULT_MAX_TRAVEL:g})",
+    )
     t = d.add_argument_group("tables source")
     t.add_argument("--tables", type=Path, default=None, help="tables file (aero.Tables.save); else built")
-    t.add_argument("--aircraft", nargs="?", const="default", default=None,
-                   help="the whole aircraft (increments included) about its centre of mass: FILE.toml, or no value "
-                        "for flightsim.default_aircraft(); default the wing alone")
+    t.add_argument(
+        "--aircraft",
+        nargs="?",
+        const="default",
+        default=None,
+        help="the whole aircraft (increments included) about its centre of mass: FILE.toml, or no value "
+        "for flightsim.default_aircraft(); default the wing alone",
+    )
     t.add_argument("--cg", type=float, default=None, help="with --aircraft: its centre of mass, x / c aft of the apex")
-    add_table_arguments(d.add_argument_group("lattice (--rows, --aspect-ratio, --attached, --workers: both sources) "
-                                             "and table build (without --tables)"),
-                        DEFAULT_TABLE_SIGMA_DEG, DEFAULT_TABLE_PSI_DEG)
-    d.add_argument("--separation", action="store_const", const=False, default=False, dest="attached",
-                   help="leading-edge separation (the default; --attached for attached flow)")
+    add_table_arguments(
+        d.add_argument_group(
+            "lattice (--rows, --aspect-ratio, --attached, --workers: both sources) and table build (without --tables)"
+        ),
+        DEFAULT_TABLE_SIGMA_DEG,
+        DEFAULT_TABLE_PSI_DEG,
+    )
+    d.add_argument(
+        "--separation",
+        action="store_const",
+        const=False,
+        default=False,
+        dest="attached",
+        help="leading-edge separation (the default; --attached for attached flow)",
+    )
     d.add_argument("--json", action="store_true", help="print one JSON object (both axes, both scalings)")
     d.add_argument("--no-progress", action="store_true", help="no progress bar over the VLM runs or the table build")
 
@@ -134,7 +202,12 @@ def trim_and_linearize(aircraft, tables, rig, sigma_deg, *, speed=15.0, psi0_deg
     from .system import FlightSystem
     from .trim import trim_glide, trim_rig
 
-    for name, v in (("--sigma-deg", sigma_deg), ("--speed", speed), ("--psi0-deg", psi0_deg), ("--guess-deg", guess_deg)):
+    for name, v in (
+        ("--sigma-deg", sigma_deg),
+        ("--speed", speed),
+        ("--psi0-deg", psi0_deg),
+        ("--guess-deg", guess_deg),
+    ):
         if not math.isfinite(v):
             raise ValueError(f"{name} must be a finite number, got {v!r}")
     if speed <= 0:
@@ -154,21 +227,32 @@ def trim_and_linearize(aircraft, tables, rig, sigma_deg, *, speed=15.0, psi0_deg
 
 
 def _state_record(system, trim) -> list:
-    return [{"name": n, "unit": u, "value": float(v)} for n, u, v in zip(system.state_names, system.state_units, trim.state)]
+    return [
+        {"name": n, "unit": u, "value": float(v)} for n, u, v in zip(system.state_names, system.state_units, trim.state)
+    ]
 
 
 def _report(args, aircraft, system, trim, lin) -> dict:
     from . import AIRDATA
     from .rigid_body import euler_from_quaternion
 
-    rep = {"aircraft": aircraft.name, "aircraft_file": None if args.aircraft is None else str(args.aircraft),
-           "rig": args.rig, "sigma_deg": args.sigma_deg, "success": bool(trim.success), "message": trim.message,
-           "residual": float(trim.residual), "variables": trim_variables_record(trim),
-           "state": _state_record(system, trim),
-           "inputs_deg": {n: math.degrees(float(v)) for n, v in zip(system.input_names, trim.inputs)},
-           "airdata": {n: float(v) for n, v in zip(AIRDATA, trim.airdata)}}
+    rep = {
+        "aircraft": aircraft.name,
+        "aircraft_file": None if args.aircraft is None else str(args.aircraft),
+        "rig": args.rig,
+        "sigma_deg": args.sigma_deg,
+        "success": bool(trim.success),
+        "message": trim.message,
+        "residual": float(trim.residual),
+        "variables": trim_variables_record(trim),
+        "state": _state_record(system, trim),
+        "inputs_deg": {n: math.degrees(float(v)) for n, v in zip(system.input_names, trim.inputs)},
+        "airdata": {n: float(v) for n, v in zip(AIRDATA, trim.airdata)},
+    }
     if args.rig == "free-flight":
-        rep["euler_deg"] = dict(zip(("roll", "pitch", "yaw"), np.degrees(euler_from_quaternion(trim.state[6:10])).tolist()))
+        rep["euler_deg"] = dict(
+            zip(("roll", "pitch", "yaw"), np.degrees(euler_from_quaternion(trim.state[6:10])).tolist())
+        )
     else:
         rep["speed_m_s"] = args.speed
         rep["psi0_deg"] = args.psi0_deg
@@ -197,7 +281,9 @@ def _print_report(rep) -> None:
         print("  attitude   = " + ", ".join(f"{k} {v:.6g} deg" for k, v in rep["euler_deg"].items()))
     print("  state      = " + ", ".join(f"{s['name']} {s['value']:.6g} {s['unit']}" for s in rep["state"]))
     if "modes" in rep:
-        print(f"modes ({'stable' if rep['stable'] else 'unstable'}; neutral and quaternion-norm roots are not flight modes):")
+        print(
+            f"modes ({'stable' if rep['stable'] else 'unstable'}; neutral and quaternion-norm roots are not flight modes):"
+        )
         print(format_modes(rep["modes"]))
 
 
@@ -205,8 +291,9 @@ def trim_command(args) -> int:
     """``trim``: returns the exit status (module docstring)."""
     aircraft = load_aircraft(args.aircraft, args.aspect_ratio, args.cg)
     tables = tables_from_options(args, progress=not (args.json or args.no_progress))
-    system, trim, lin = trim_and_linearize(aircraft, tables, args.rig, args.sigma_deg, speed=args.speed,
-                                           psi0_deg=args.psi0_deg, guess_deg=args.guess_deg)
+    system, trim, lin = trim_and_linearize(
+        aircraft, tables, args.rig, args.sigma_deg, speed=args.speed, psi0_deg=args.psi0_deg, guess_deg=args.guess_deg
+    )
     rep = _report(args, aircraft, system, trim, lin)
     if args.json:
         print(json.dumps(rep, indent=2))
@@ -239,9 +326,14 @@ def derivatives_command(args) -> int:
             raise ValueError(f"--rows must be >= 1, got {rows}")
         reference = {} if args.moment_reference is None else {"moment_reference": args.moment_reference}
         wing = vlm.delta_wing(args.aspect_ratio, rows=rows, **reference)
-        kwargs = dict(separation=not args.attached, angle_step=math.radians(args.angle_step_deg),
-                      rate_step=args.rate_step, steady_tolerance=args.steady_tolerance, max_travel=args.max_travel,
-                      progress=progress)
+        kwargs = dict(
+            separation=not args.attached,
+            angle_step=math.radians(args.angle_step_deg),
+            rate_step=args.rate_step,
+            steady_tolerance=args.steady_tolerance,
+            max_travel=args.max_travel,
+            progress=progress,
+        )
         try:
             if args.workers is not None and args.workers > 1:
                 with aero.default_executor(args.workers) as pool:
@@ -258,8 +350,9 @@ def derivatives_command(args) -> int:
         if args.aircraft is not None:
             if args.moment_reference is not None:
                 raise ValueError("--moment-reference is for the wing alone; with --aircraft use --cg")
-            aircraft = load_aircraft(None if args.aircraft == "default" else Path(args.aircraft), args.aspect_ratio,
-                                     args.cg)
+            aircraft = load_aircraft(
+                None if args.aircraft == "default" else Path(args.aircraft), args.aspect_ratio, args.cg
+            )
         tables = tables_from_options(args, progress=progress)
         result = derivatives_from_model(tables, sigma, beta, aircraft=aircraft, moment_reference=args.moment_reference)
     print(json.dumps(result.to_dict(), indent=2) if args.json else result.table(args.scaling))
@@ -279,6 +372,22 @@ def main(argv=None) -> int:
         return BAD_INPUT
 
 
-__all__ = ["BAD_INPUT", "DERIVATIVE_SOURCES", "MODE_COLUMNS", "OK", "RIGS", "TRIM_FAILED", "add_table_arguments",
-           "build_tables_from_args", "derivatives_command", "format_modes", "is_flight_mode", "load_aircraft",
-           "main", "mode_record", "tables_from_options", "trim_and_linearize", "trim_variables_record"]
+__all__ = [
+    "BAD_INPUT",
+    "DERIVATIVE_SOURCES",
+    "MODE_COLUMNS",
+    "OK",
+    "RIGS",
+    "TRIM_FAILED",
+    "add_table_arguments",
+    "build_tables_from_args",
+    "derivatives_command",
+    "format_modes",
+    "is_flight_mode",
+    "load_aircraft",
+    "main",
+    "mode_record",
+    "tables_from_options",
+    "trim_and_linearize",
+    "trim_variables_record",
+]

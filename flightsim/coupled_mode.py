@@ -37,9 +37,24 @@ def _forced_table(rig, aero, T, u_of_t, options):
         kept.append(t)
     outs = _stack_loads(loads, kins)
     inputs = np.array([u_of_t(t) for t in kept]).reshape(len(kept), len(aero.control_names))
-    return _trajectory(None, kept, np.zeros((len(kept), 0)), inputs, outs, status, message, event, "forced table",
-                       aero.aircraft.chord, rig.speed, {"method": "forced", "dt": T / n}, None, (), (),
-                       aero.control_names)
+    return _trajectory(
+        None,
+        kept,
+        np.zeros((len(kept), 0)),
+        inputs,
+        outs,
+        status,
+        message,
+        event,
+        "forced table",
+        aero.aircraft.chord,
+        rig.speed,
+        {"method": "forced", "dt": T / n},
+        None,
+        (),
+        (),
+        aero.control_names,
+    )
 
 
 def _forced_coupled(rig, aero, T, u_of_t, progress):
@@ -66,9 +81,24 @@ def _forced_coupled(rig, aero, T, u_of_t, progress):
         bar.close()
     outs = _stack_loads(loads, kins)
     inputs = np.array([u_of_t(t) for t in kept]).reshape(len(kept), len(aero.control_names))
-    return _trajectory(None, kept, np.zeros((len(kept), 0)), inputs, outs, status, message, event, "forced coupled",
-                       aero.aircraft.chord, rig.speed, {"method": "forced", "h": h, "wall_s": _time.perf_counter() - t0},
-                       None, (), (), aero.control_names)
+    return _trajectory(
+        None,
+        kept,
+        np.zeros((len(kept), 0)),
+        inputs,
+        outs,
+        status,
+        message,
+        event,
+        "forced coupled",
+        aero.aircraft.chord,
+        rig.speed,
+        {"method": "forced", "h": h, "wall_s": _time.perf_counter() - t0},
+        None,
+        (),
+        (),
+        aero.control_names,
+    )
 
 
 def _bar(progress, total, desc):
@@ -160,8 +190,10 @@ def _coupled(system, x0, T, u_of_t, coupling, limits, speed0, progress):
                     r_prev = r
                 else:
                     status, event = EVENT, "coupling"
-                    message = (f"coupling sub-iterations did not converge in {coupling.max_iterations} at "
-                               f"t = {t_next:.6g} s (residual {float(np.max(np.abs(r))):.3g} in coefficients)")
+                    message = (
+                        f"coupling sub-iterations did not converge in {coupling.max_iterations} at "
+                        f"t = {t_next:.6g} s (residual {float(np.max(np.abs(r))):.3g} in coefficients)"
+                    )
                     break
                 aero.commit(step)
                 iterations.append(k + 1)
@@ -169,7 +201,11 @@ def _coupled(system, x0, T, u_of_t, coupling, limits, speed0, progress):
             status, event, message = EVENT, "vlm", f"{exc} at t = {t_next:.6g} s"
             break
         if not np.all(np.isfinite(x_new)):
-            status, event, message = FAILED, "divergence", f"non-finite state at t = {t_next:.6g} s (integration diverged)"
+            status, event, message = (
+                FAILED,
+                "divergence",
+                f"non-finite state at t = {t_next:.6g} s (integration diverged)",
+            )
             break
         history.append(step.history_b)
         ld = aero.assemble(step, u)
@@ -200,8 +236,31 @@ def _coupled(system, x0, T, u_of_t, coupling, limits, speed0, progress):
         bar.close()
     wall = _time.perf_counter() - t_wall
     outs = _stack_loads(loads, kins)
-    info = {"method": "coupled", "scheme": coupling.scheme, "extrapolation": coupling.extrapolation, "h": h,
-            "steps": len(times), "vlm_trial_steps": n_trials, "iterations": np.array(iterations), "wall_s": wall}
-    return _trajectory(system, times, np.array(states).reshape(len(times), system.rig.n_states), inputs, outs, status,
-                       message, event, "coupled", ac.chord, speed0, info, x0, system.state_names, system.state_units,
-                       system.input_names)
+    info = {
+        "method": "coupled",
+        "scheme": coupling.scheme,
+        "extrapolation": coupling.extrapolation,
+        "h": h,
+        "steps": len(times),
+        "vlm_trial_steps": n_trials,
+        "iterations": np.array(iterations),
+        "wall_s": wall,
+    }
+    return _trajectory(
+        system,
+        times,
+        np.array(states).reshape(len(times), system.rig.n_states),
+        inputs,
+        outs,
+        status,
+        message,
+        event,
+        "coupled",
+        ac.chord,
+        speed0,
+        info,
+        x0,
+        system.state_names,
+        system.state_units,
+        system.input_names,
+    )

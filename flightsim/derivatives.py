@@ -92,8 +92,10 @@ def flight_condition(sigma: float, beta: float = 0.0) -> tuple[float, float]:
             raise ValueError(f"{name} must be in (-pi/2, pi/2) rad, got {v!r}; degrees given? use numpy.radians")
     ratio = 0.0 if beta == 0.0 else math.sin(beta) / math.sin(sigma) if sigma != 0.0 else math.inf
     if abs(ratio) > 1.0 + 1e-12:
-        raise ValueError(f"beta = {math.degrees(beta):.6g} deg needs |sigma| >= |beta|, got sigma = "
-                         f"{math.degrees(sigma):.6g} deg (sin beta = sin sigma sin psi)")
+        raise ValueError(
+            f"beta = {math.degrees(beta):.6g} deg needs |sigma| >= |beta|, got sigma = "
+            f"{math.degrees(sigma):.6g} deg (sin beta = sin sigma sin psi)"
+        )
     psi = math.asin(max(-1.0, min(1.0, ratio)))
     alpha = float(alpha_beta(sigma, psi)[0])
     return psi, alpha
@@ -130,8 +132,17 @@ def stability_axes(coefficients, jacobian, alpha: float) -> tuple[np.ndarray, np
     jb = np.asarray(jacobian, dtype=float).reshape(6, 5)
     ca_, sa = math.cos(alpha), math.sin(alpha)
     # rows: CL, CD, CY, Cl', Cm, Cn' from CX, CY, CN, Cl, Cm, Cn
-    t = np.array([[sa, 0, ca_, 0, 0, 0], [-ca_, 0, sa, 0, 0, 0], [0, 1, 0, 0, 0, 0],
-                  [0, 0, 0, ca_, 0, sa], [0, 0, 0, 0, 1, 0], [0, 0, 0, -sa, 0, ca_]], dtype=float)
+    t = np.array(
+        [
+            [sa, 0, ca_, 0, 0, 0],
+            [-ca_, 0, sa, 0, 0, 0],
+            [0, 1, 0, 0, 0, 0],
+            [0, 0, 0, ca_, 0, sa],
+            [0, 0, 0, 0, 1, 0],
+            [0, 0, 0, -sa, 0, ca_],
+        ],
+        dtype=float,
+    )
     cs = t @ c
     js = t @ jb
     # the axes turn with alpha: d(T c)/d alpha = T dc/d alpha + (dT/d alpha) c
@@ -234,17 +245,27 @@ class StabilityDerivatives:
         return {
             "moment_reference_x_c": self.moment_reference,
             "moment_reference": f"x/c = {self.moment_reference:.6g} aft of the apex on the root chord "
-                                "(moments and rotations about it)",
-            "area_m2": self.area, "span_m": self.span, "chord_m": self.chord,
+            "(moments and rotations about it)",
+            "area_m2": self.area,
+            "span_m": self.span,
+            "chord_m": self.chord,
             "lengths": "Cl, Cn over q S b; Cm over q S c, c the root chord",
-            "axes": {"body": "x forward along the root chord, y starboard, z down; CN = -Z (up); rates p, q, r",
-                     "stability": "body axes turned by alpha about y (x' along the velocity's projection on "
-                                  "the plane of symmetry); CL up, CD along -x'; Cl, Cn about x', z'; "
-                                  "rates p', r'; the alpha column follows the axes"},
-            "scaling": {"avl": {"alpha": "per rad", "beta": "per rad", "p": "per p b/2V", "q": "per q c/2V",
-                                "r": "per r b/2V"},
-                        "project": {"alpha": "per rad", "beta": "per rad", "p": "per p b/2V", "q": "per q b/2V",
-                                    "r": "per r b/2V"}},
+            "axes": {
+                "body": "x forward along the root chord, y starboard, z down; CN = -Z (up); rates p, q, r",
+                "stability": "body axes turned by alpha about y (x' along the velocity's projection on "
+                "the plane of symmetry); CL up, CD along -x'; Cl, Cn about x', z'; "
+                "rates p', r'; the alpha column follows the axes",
+            },
+            "scaling": {
+                "avl": {"alpha": "per rad", "beta": "per rad", "p": "per p b/2V", "q": "per q c/2V", "r": "per r b/2V"},
+                "project": {
+                    "alpha": "per rad",
+                    "beta": "per rad",
+                    "p": "per p b/2V",
+                    "q": "per q b/2V",
+                    "r": "per r b/2V",
+                },
+            },
         }
 
     def to_dict(self) -> dict:
@@ -252,8 +273,12 @@ class StabilityDerivatives:
         both scalings), the neutral point and the settings."""
         return {
             "source": self.source,
-            "condition": {"sigma_deg": math.degrees(self.sigma), "beta_deg": math.degrees(self.beta),
-                          "alpha_deg": math.degrees(self.alpha), "psi_deg": math.degrees(self.psi)},
+            "condition": {
+                "sigma_deg": math.degrees(self.sigma),
+                "beta_deg": math.degrees(self.beta),
+                "alpha_deg": math.degrees(self.alpha),
+                "psi_deg": math.degrees(self.psi),
+            },
             "reference": self.reference(),
             "coefficients": {axes: self.coefficients(axes) for axes in AXES},
             "derivatives": {axes: {s: self.derivatives(axes, s) for s in SCALINGS} for axes in AXES},
@@ -267,24 +292,28 @@ class StabilityDerivatives:
         _check_choice("scaling", scaling, SCALINGS)
         ref = self.reference()
         units = ref["scaling"][scaling]
-        lines = [f"stability derivatives from {self.settings.get('description', self.source)}",
-                 f"flight condition: sigma = {math.degrees(self.sigma):.6g} deg, "
-                 f"beta = {math.degrees(self.beta):.6g} deg (alpha = {math.degrees(self.alpha):.6g} deg, "
-                 f"psi = {math.degrees(self.psi):.6g} deg)",
-                 f"reference: {ref['moment_reference']}; S = {self.area:.6g} m^2, b = {self.span:.6g} m, "
-                 f"c = {self.chord:.6g} m ({ref['lengths']})",
-                 "scaling: alpha, beta per rad; " + ", ".join(f"{v} {units[v]}" for v in ("p", "q", "r"))
-                 + ("" if scaling == "project" else " (the project's scaling: every rate b/2V)"),
-                 f"stability axes: {ref['axes']['stability']}",
-                 f"body axes: {ref['axes']['body']}"]
+        lines = [
+            f"stability derivatives from {self.settings.get('description', self.source)}",
+            f"flight condition: sigma = {math.degrees(self.sigma):.6g} deg, "
+            f"beta = {math.degrees(self.beta):.6g} deg (alpha = {math.degrees(self.alpha):.6g} deg, "
+            f"psi = {math.degrees(self.psi):.6g} deg)",
+            f"reference: {ref['moment_reference']}; S = {self.area:.6g} m^2, b = {self.span:.6g} m, "
+            f"c = {self.chord:.6g} m ({ref['lengths']})",
+            "scaling: alpha, beta per rad; "
+            + ", ".join(f"{v} {units[v]}" for v in ("p", "q", "r"))
+            + ("" if scaling == "project" else " (the project's scaling: every rate b/2V)"),
+            f"stability axes: {ref['axes']['stability']}",
+            f"body axes: {ref['axes']['body']}",
+        ]
         for note in self.settings.get("notes", ()):
             lines.append(f"note: {note}")
         stability = (("CL", "CD", "CY", "Cl'", "Cm", "Cn'"), ("alpha", "beta", "p'", "q", "r'"))
         for axes, (rows, cols) in zip(AXES, (stability, (COEFFICIENTS, VARIABLES))):
             c = self.coefficients(axes)
             lines.append("")
-            lines.append(f"coefficients ({axes} axes): "
-                         + "  ".join(f"{r} = {v + 0.0:.6g}" for r, v in zip(rows, c.values())))
+            lines.append(
+                f"coefficients ({axes} axes): " + "  ".join(f"{r} = {v + 0.0:.6g}" for r, v in zip(rows, c.values()))
+            )
             lines.append(f"{'d/d':6s}" + "".join(f"{h:>14s}" for h in cols))
             for r, row in zip(rows, self.matrix(axes, scaling)):
                 lines.append(f"{r:6s}" + "".join(f"{v + 0.0:14.6g}" for v in row))
@@ -315,8 +344,14 @@ TABLE_RATE_NOTES = (
 )
 
 
-def derivatives_from_model(model_or_tables, sigma: float, beta: float = 0.0, *, aircraft: Aircraft | None = None,
-                           moment_reference: float | None = None) -> StabilityDerivatives:
+def derivatives_from_model(
+    model_or_tables,
+    sigma: float,
+    beta: float = 0.0,
+    *,
+    aircraft: Aircraft | None = None,
+    moment_reference: float | None = None,
+) -> StabilityDerivatives:
     """Stability derivatives implied by the Eq. (1) model (exact derivatives of its interpolant).
 
     The body variables go into the model through :class:`flightsim.TableAero` (the project's
@@ -342,22 +377,33 @@ def derivatives_from_model(model_or_tables, sigma: float, beta: float = 0.0, *, 
     elif isinstance(model_or_tables, aero.TobakSchiffModel):
         model = model_or_tables
     else:
-        raise ValueError(f"model_or_tables must be aero.TobakSchiffModel or aero.Tables, got "
-                         f"{type(model_or_tables).__name__}")
+        raise ValueError(
+            f"model_or_tables must be aero.TobakSchiffModel or aero.Tables, got {type(model_or_tables).__name__}"
+        )
     psi, alpha = flight_condition(sigma, beta)
     sigma, beta = float(sigma), float(beta)
     wing = model.tables.wing
     if aircraft is None:
-        ref = model.moment_reference if moment_reference is None else _checks.real(
-            "moment_reference", moment_reference, what=" (x/c aft of the apex)")
-        aircraft = Aircraft(name="wing alone", area=float(wing["area"]), span=float(wing["span"]),
-                            chord=float(wing["root_chord"]), cg=ref)
+        ref = (
+            model.moment_reference
+            if moment_reference is None
+            else _checks.real("moment_reference", moment_reference, what=" (x/c aft of the apex)")
+        )
+        aircraft = Aircraft(
+            name="wing alone",
+            area=float(wing["area"]),
+            span=float(wing["span"]),
+            chord=float(wing["root_chord"]),
+            cg=ref,
+        )
         who = "wing alone"
     elif not isinstance(aircraft, Aircraft):
         raise ValueError(f"aircraft must be a flightsim.Aircraft, got {type(aircraft).__name__}")
     elif moment_reference is not None:
-        raise ValueError("moment_reference is for the wing alone; an aircraft's derivatives are about its centre of "
-                         f"mass (aircraft.replace(cg=...)), got moment_reference = {moment_reference!r}")
+        raise ValueError(
+            "moment_reference is for the wing alone; an aircraft's derivatives are about its centre of "
+            f"mass (aircraft.replace(cg=...)), got moment_reference = {moment_reference!r}"
+        )
     else:
         who = f"aircraft {aircraft.name!r} (increments included)"
     block = TableAero(model, aircraft)
@@ -366,34 +412,57 @@ def derivatives_from_model(model_or_tables, sigma: float, beta: float = 0.0, *, 
     for name in ("sigma", "psi"):
         lo, hi = block.bounds[name]
         if lo < hi and not lo + 1e-9 < air[name] < hi - 1e-9:
-            raise ValueError(f"{name} = {math.degrees(air[name]):.6g} deg lies on the edge of the tables' range "
-                             f"{math.degrees(lo):.6g}..{math.degrees(hi):.6g} deg, where the model is clamped and its "
-                             f"derivatives one-sided: choose a condition inside the range or tables that extend beyond it")
+            raise ValueError(
+                f"{name} = {math.degrees(air[name]):.6g} deg lies on the edge of the tables' range "
+                f"{math.degrees(lo):.6g}..{math.degrees(hi):.6g} deg, where the model is clamped and its "
+                f"derivatives one-sided: choose a condition inside the range or tables that extend beyond it"
+            )
     x = ca.SX.sym("x", 5)
-    out = block.symbolic(ca.vertcat(*velocity_from_alpha_beta(x[0], x[1])), (2.0 / aircraft.span) * x[2:],
-                         ca.DM.zeros(len(block.control_names)))
+    out = block.symbolic(
+        ca.vertcat(*velocity_from_alpha_beta(x[0], x[1])),
+        (2.0 / aircraft.span) * x[2:],
+        ca.DM.zeros(len(block.control_names)),
+    )
     f = ca.Function("derivatives", [x], [out["coefficients"], ca.jacobian(out["coefficients"], x)])
     c, jac = (np.asarray(v, dtype=float) for v in f([alpha, beta, 0.0, 0.0, 0.0]))
     source = model.source_tables
     settings = {
         "description": f"the Eq. (1) tables ({'separated' if source.settings.get('separation', True) else 'attached'} "
-                       f"flow), {who}",
-        "who": who, "aircraft": None if who == "wing alone" else aircraft.to_dict(),
-        "tables": {"wing": dict(source.wing), "sigma_deg": np.degrees(source.sigma).tolist(),
-                   "psi_deg": np.degrees(source.psi).tolist(), "moment_reference": source.moment_reference,
-                   "separation": source.settings.get("separation"), "interpolation": model.options.interpolation,
-                   "degrees": model.degrees},
+        f"flow), {who}",
+        "who": who,
+        "aircraft": None if who == "wing alone" else aircraft.to_dict(),
+        "tables": {
+            "wing": dict(source.wing),
+            "sigma_deg": np.degrees(source.sigma).tolist(),
+            "psi_deg": np.degrees(source.psi).tolist(),
+            "moment_reference": source.moment_reference,
+            "separation": source.settings.get("separation"),
+            "interpolation": model.options.interpolation,
+            "degrees": model.degrees,
+        },
         "eq1_inputs": {k: float(v) for k, v in air.items()},
         "notes": list(TABLE_RATE_NOTES),
     }
-    return StabilityDerivatives("tables", sigma, beta, psi, alpha, float(aircraft.cg), float(aircraft.area),
-                                float(aircraft.span), float(aircraft.chord), dict(zip(COEFFICIENTS, c.reshape(-1))),
-                                jac.reshape(6, 5), settings)
+    return StabilityDerivatives(
+        "tables",
+        sigma,
+        beta,
+        psi,
+        alpha,
+        float(aircraft.cg),
+        float(aircraft.area),
+        float(aircraft.span),
+        float(aircraft.chord),
+        dict(zip(COEFFICIENTS, c.reshape(-1))),
+        jac.reshape(6, 5),
+        settings,
+    )
 
 
 # ---------------------------------------------------------------------------- both routes
-def angle_rate_derivatives(quasi_steady: StabilityDerivatives, tables: StabilityDerivatives,
-                           scaling: str = "avl") -> dict:
+def angle_rate_derivatives(
+    quasi_steady: StabilityDerivatives, tables: StabilityDerivatives, scaling: str = "avl"
+) -> dict:
     """The alpha_dot and beta_dot derivatives that the two routes imply together (stability axes).
 
     At beta = 0 the tables' q column is C_q + C_alpha_dot and their r' column C_r' - C_beta_dot
@@ -414,7 +483,10 @@ def angle_rate_derivatives(quasi_steady: StabilityDerivatives, tables: Stability
         raise ValueError(f"quasi_steady must come from derivatives_from_vlm, got {quasi_steady!r:.80}")
     if not (isinstance(tables, StabilityDerivatives) and tables.source == "tables"):
         raise ValueError(f"tables must come from derivatives_from_model, got {tables!r:.80}")
-    if tables.settings.get("who") != "wing alone" or tables.moment_reference != tables.settings["tables"]["moment_reference"]:
+    if (
+        tables.settings.get("who") != "wing alone"
+        or tables.moment_reference != tables.settings["tables"]["moment_reference"]
+    ):
         raise ValueError("tables must be the wing alone about the tables' own moment reference (the rate terms' point)")
     for name in ("sigma", "beta", "moment_reference", "area", "span", "chord"):
         a, b = getattr(quasi_steady, name), getattr(tables, name)
@@ -424,8 +496,10 @@ def angle_rate_derivatives(quasi_steady: StabilityDerivatives, tables: Stability
         raise ValueError(f"the relations hold at beta = 0, got beta = {math.degrees(quasi_steady.beta):.6g} deg")
     qs, tb = quasi_steady.matrix("stability", scaling), tables.matrix("stability", scaling)
     q, r = VARIABLES.index("q"), VARIABLES.index("r")
-    return {"alpha_dot": dict(zip(STABILITY_COEFFICIENTS, (tb[:, q] - qs[:, q]).tolist())),
-            "beta_dot": dict(zip(STABILITY_COEFFICIENTS, (qs[:, r] - tb[:, r]).tolist()))}
+    return {
+        "alpha_dot": dict(zip(STABILITY_COEFFICIENTS, (tb[:, q] - qs[:, q]).tolist())),
+        "beta_dot": dict(zip(STABILITY_COEFFICIENTS, (qs[:, r] - tb[:, r]).tolist())),
+    }
 
 
 # The VLM route, in its own module; re-exported here (at the end: it builds on the result

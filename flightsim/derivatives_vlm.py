@@ -66,11 +66,21 @@ class _Deferred:
         return self._fn(*self._args)
 
 
-def derivatives_from_vlm(wing: vlm.Wing, sigma: float, beta: float = 0.0, *, separation: bool = True,
-                         options: vlm.SolverOptions | None = None, speed: float = 1.0,
-                         angle_step: float = DEFAULT_ANGLE_STEP, rate_step: float = DEFAULT_RATE_STEP,
-                         steady_tolerance: float = DEFAULT_STEADY_TOLERANCE, max_travel: float = DEFAULT_MAX_TRAVEL,
-                         executor=None, progress: bool = False) -> StabilityDerivatives:
+def derivatives_from_vlm(
+    wing: vlm.Wing,
+    sigma: float,
+    beta: float = 0.0,
+    *,
+    separation: bool = True,
+    options: vlm.SolverOptions | None = None,
+    speed: float = 1.0,
+    angle_step: float = DEFAULT_ANGLE_STEP,
+    rate_step: float = DEFAULT_RATE_STEP,
+    steady_tolerance: float = DEFAULT_STEADY_TOLERANCE,
+    max_travel: float = DEFAULT_MAX_TRAVEL,
+    executor=None,
+    progress: bool = False,
+) -> StabilityDerivatives:
     """Quasi-steady stability derivatives of the wing from central differences of steady VLM runs.
 
     Eleven runs: the condition itself and each of :data:`VARIABLES` perturbed by +-step
@@ -114,14 +124,20 @@ def derivatives_from_vlm(wing: vlm.Wing, sigma: float, beta: float = 0.0, *, sep
     rate_step = _checks.real("rate_step", rate_step, what=" (rate b/2V)")
     steady_tolerance = _checks.real("steady_tolerance", steady_tolerance)
     max_travel = _checks.real("max_travel", max_travel, what=" (chords)")
-    for name, v, high in (("speed", speed, math.inf), ("angle_step", angle_step, math.radians(10.0)),
-                          ("rate_step", rate_step, 0.3), ("steady_tolerance", steady_tolerance, 1.0),
-                          ("max_travel", max_travel, math.inf)):
+    for name, v, high in (
+        ("speed", speed, math.inf),
+        ("angle_step", angle_step, math.radians(10.0)),
+        ("rate_step", rate_step, 0.3),
+        ("steady_tolerance", steady_tolerance, 1.0),
+        ("max_travel", max_travel, math.inf),
+    ):
         if not 0.0 < v <= high:
             raise ValueError(f"{name} must be in (0, {high:.6g}], got {v!r}")
     if max_travel <= options.wake_length:
-        raise ValueError(f"max_travel = {max_travel:g} chords must exceed the wake length "
-                         f"({options.wake_length:g} chords), where the steady-state test starts")
+        raise ValueError(
+            f"max_travel = {max_travel:g} chords must exceed the wake length "
+            f"({options.wake_length:g} chords), where the steady-state test starts"
+        )
     if abs(alpha) + angle_step >= 0.5 * math.pi or abs(beta) + angle_step >= 0.5 * math.pi:
         raise ValueError(f"angle_step = {math.degrees(angle_step):.6g} deg takes alpha or beta beyond 90 deg")
 
@@ -135,8 +151,20 @@ def derivatives_from_vlm(wing: vlm.Wing, sigma: float, beta: float = 0.0, *, sep
             cases.append((f"{v} {'+' if sign > 0 else '-'}{steps[i]:.6g}", x))
     rate = 2.0 * speed / wing.span  # rad/s per unit rate b/2V
     where = f"at sigma = {math.degrees(sigma):.6g} deg, beta = {math.degrees(beta):.6g} deg"
-    args = [(wing, np.array(velocity_from_alpha_beta(x[0], x[1], speed)), rate * x[2:], bool(separation), options,
-             speed, steady_tolerance, max_travel, f"derivative run {name} {where}") for name, x in cases]
+    args = [
+        (
+            wing,
+            np.array(velocity_from_alpha_beta(x[0], x[1], speed)),
+            rate * x[2:],
+            bool(separation),
+            options,
+            speed,
+            steady_tolerance,
+            max_travel,
+            f"derivative run {name} {where}",
+        )
+        for name, x in cases
+    ]
     if executor is None:
         futures = [_Deferred(_steady_run, *a) for a in args]
     else:
@@ -149,20 +177,42 @@ def derivatives_from_vlm(wing: vlm.Wing, sigma: float, beta: float = 0.0, *, sep
         jac[:, i] = (values[1 + 2 * i] - values[2 + 2 * i]) / (2.0 * steps[i])
     unsettled = [name for (name, _), r in zip(cases, records) if not r.steady]
     if unsettled:
-        warnings.warn(f"{len(unsettled)} of {len(cases)} derivative runs {where} stopped at {max_travel:g} chords "
-                      f"without varying by less than {steady_tolerance:g} over a chord ({', '.join(unsettled)}); "
-                      f"their loads are the mean of the last {UNSETTLED_WINDOW:g} chords", RuntimeWarning, stacklevel=2)
+        warnings.warn(
+            f"{len(unsettled)} of {len(cases)} derivative runs {where} stopped at {max_travel:g} chords "
+            f"without varying by less than {steady_tolerance:g} over a chord ({', '.join(unsettled)}); "
+            f"their loads are the mean of the last {UNSETTLED_WINDOW:g} chords",
+            RuntimeWarning,
+            stacklevel=2,
+        )
     flow = "separated" if separation else "attached"
     settings = {
         "description": f"the VLM (quasi-steady, {flow} flow), {wing.describe()['name']}",
-        "separation": bool(separation), "wing": wing.describe(), "solver_options": dataclasses.asdict(options),
-        "angle_step_deg": math.degrees(angle_step), "rate_step": rate_step, "steady_tolerance": steady_tolerance,
+        "separation": bool(separation),
+        "wing": wing.describe(),
+        "solver_options": dataclasses.asdict(options),
+        "angle_step_deg": math.degrees(angle_step),
+        "rate_step": rate_step,
+        "steady_tolerance": steady_tolerance,
         "max_travel_chords": max_travel,
-        "runs": [{"run": name, "steady": bool(r.steady), "chords": float(r.travel[-1])}
-                 for (name, _), r in zip(cases, records)],
-        "notes": ["quasi-steady: each rate held constant in a steady run (AVL's definition); no alpha_dot, "
-                  "beta_dot terms"],
+        "runs": [
+            {"run": name, "steady": bool(r.steady), "chords": float(r.travel[-1])}
+            for (name, _), r in zip(cases, records)
+        ],
+        "notes": [
+            "quasi-steady: each rate held constant in a steady run (AVL's definition); no alpha_dot, beta_dot terms"
+        ],
     }
-    return StabilityDerivatives("vlm", sigma, beta, psi, alpha, float(wing.moment_reference), float(wing.area),
-                                float(wing.span), float(wing.root_chord), dict(zip(COEFFICIENTS, values[0])), jac,
-                                settings)
+    return StabilityDerivatives(
+        "vlm",
+        sigma,
+        beta,
+        psi,
+        alpha,
+        float(wing.moment_reference),
+        float(wing.area),
+        float(wing.span),
+        float(wing.root_chord),
+        dict(zip(COEFFICIENTS, values[0])),
+        jac,
+        settings,
+    )

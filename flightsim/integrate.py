@@ -73,7 +73,9 @@ class Limits:
             raise ValueError(f"max_rate must be a positive number of rad/s, got {self.max_rate!r}")
         lo, hi = self.speed_range
         if not (0 <= lo < 1 < hi):
-            raise ValueError(f"speed_range must be (low < 1, high > 1) factors of the initial airspeed, got {self.speed_range!r}")
+            raise ValueError(
+                f"speed_range must be (low < 1, high > 1) factors of the initial airspeed, got {self.speed_range!r}"
+            )
 
 
 @dataclass(frozen=True)
@@ -199,29 +201,68 @@ def _divergence_margin(limits, omega_b, speed, speed0):
 
 def _divergence_message(limits, omega_b, speed, speed0):
     if float(np.max(np.abs(omega_b))) > limits.max_rate:
-        return f"divergence: a body rate of {float(np.max(np.abs(omega_b))):.4g} rad/s exceeds {limits.max_rate:g} rad/s"
-    return (f"divergence: airspeed {speed:.4g} m/s left {limits.speed_range[0]:g}..{limits.speed_range[1]:g} "
-            f"times the initial {speed0:.4g} m/s")
+        return (
+            f"divergence: a body rate of {float(np.max(np.abs(omega_b))):.4g} rad/s exceeds {limits.max_rate:g} rad/s"
+        )
+    return (
+        f"divergence: airspeed {speed:.4g} m/s left {limits.speed_range[0]:g}..{limits.speed_range[1]:g} "
+        f"times the initial {speed0:.4g} m/s"
+    )
 
 
-def _trajectory(system_or_none, times, states, inputs, outs, status, message, event, mode, chord, speed, info, x0,
-                state_names, state_units, input_names):
+def _trajectory(
+    system_or_none,
+    times,
+    states,
+    inputs,
+    outs,
+    status,
+    message,
+    event,
+    mode,
+    chord,
+    speed,
+    info,
+    x0,
+    state_names,
+    state_units,
+    input_names,
+):
     return Trajectory(
-        time=np.asarray(times, dtype=float), states=np.asarray(states, dtype=float).reshape(len(times), len(state_names)),
-        state_names=tuple(state_names), state_units=tuple(state_units),
-        inputs=np.asarray(inputs, dtype=float).reshape(len(times), len(input_names)), input_names=tuple(input_names),
-        v_cg_b=outs["v_cg_b"], omega_b=outs["omega_b"], force_b=outs["force_b"], moment_b=outs["moment_b"],
+        time=np.asarray(times, dtype=float),
+        states=np.asarray(states, dtype=float).reshape(len(times), len(state_names)),
+        state_names=tuple(state_names),
+        state_units=tuple(state_units),
+        inputs=np.asarray(inputs, dtype=float).reshape(len(times), len(input_names)),
+        input_names=tuple(input_names),
+        v_cg_b=outs["v_cg_b"],
+        omega_b=outs["omega_b"],
+        force_b=outs["force_b"],
+        moment_b=outs["moment_b"],
         coefficients={k: outs["coefficients"][:, i].copy() for i, k in enumerate(COEFFICIENTS)},
         wing_coefficients={k: outs["wing_coefficients"][:, i].copy() for i, k in enumerate(COEFFICIENTS)},
         airdata={k: outs["airdata"][:, i].copy() for i, k in enumerate(AIRDATA)},
-        status=status, message=message, event=event, mode=mode, chord=chord, reference_speed=speed,
-        info=info, initial_state=None if x0 is None else np.asarray(x0, dtype=float).copy())
+        status=status,
+        message=message,
+        event=event,
+        mode=mode,
+        chord=chord,
+        reference_speed=speed,
+        info=info,
+        initial_state=None if x0 is None else np.asarray(x0, dtype=float).copy(),
+    )
 
 
 def _empty_outputs(n):
-    return {"v_cg_b": np.zeros((n, 3)), "omega_b": np.zeros((n, 3)), "force_b": np.zeros((n, 3)),
-            "moment_b": np.zeros((n, 3)), "coefficients": np.zeros((n, 6)), "wing_coefficients": np.zeros((n, 6)),
-            "airdata": np.zeros((n, 6))}
+    return {
+        "v_cg_b": np.zeros((n, 3)),
+        "omega_b": np.zeros((n, 3)),
+        "force_b": np.zeros((n, 3)),
+        "moment_b": np.zeros((n, 3)),
+        "coefficients": np.zeros((n, 6)),
+        "wing_coefficients": np.zeros((n, 6)),
+        "airdata": np.zeros((n, 6)),
+    }
 
 
 def _stack_loads(loads_list, kin_list):
@@ -237,10 +278,19 @@ def _stack_loads(loads_list, kin_list):
 
 
 # ---------------------------------------------------------------------------- entry point
-def simulate(rig, aero: AeroBlock | None = None, x0=None, duration: float | None = None, *,
-             travel: float | None = None, u=None, options: IntegrationOptions | None = None,
-             coupling: CouplingOptions | None = None, limits: Limits | None = None,
-             progress: bool = False) -> Trajectory:
+def simulate(
+    rig,
+    aero: AeroBlock | None = None,
+    x0=None,
+    duration: float | None = None,
+    *,
+    travel: float | None = None,
+    u=None,
+    options: IntegrationOptions | None = None,
+    coupling: CouplingOptions | None = None,
+    limits: Limits | None = None,
+    progress: bool = False,
+) -> Trajectory:
     """Simulate a rig under an aero block.
 
     Parameters

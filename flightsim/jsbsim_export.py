@@ -87,10 +87,22 @@ _EXPONENT = 9.80665 / (_R_GAS * _LAPSE) - 1.0  # 4.25590
 _R0 = 6356766.0  # m, US 1976 earth radius for geopotential altitude (JSBSim: 20855531.5 ft)
 TROPOPAUSE_M = 11000.0  # geopotential altitude of the tropopause, m
 #: JSBSim's built-in properties the exported file reads (checked with hasNode by the tests).
-JSBSIM_PROPERTIES = ("velocities/u-aero-fps", "velocities/v-aero-fps", "velocities/w-aero-fps",
-                     "velocities/p-aero-rad_sec", "velocities/q-aero-rad_sec", "velocities/r-aero-rad_sec",
-                     "atmosphere/rho-slugs_ft3", "aero/qbar-psf", "aero/beta-rad", "aero/bi2vel",
-                     "velocities/vt-fps", "metrics/Sw-sqft", "metrics/bw-ft", "metrics/cbarw-ft")
+JSBSIM_PROPERTIES = (
+    "velocities/u-aero-fps",
+    "velocities/v-aero-fps",
+    "velocities/w-aero-fps",
+    "velocities/p-aero-rad_sec",
+    "velocities/q-aero-rad_sec",
+    "velocities/r-aero-rad_sec",
+    "atmosphere/rho-slugs_ft3",
+    "aero/qbar-psf",
+    "aero/beta-rad",
+    "aero/bi2vel",
+    "velocities/vt-fps",
+    "metrics/Sw-sqft",
+    "metrics/bw-ft",
+    "metrics/cbarw-ft",
+)
 PREFIX = "aero/hialpha/"
 _RATE_PROPERTY = {"sigma_dot": "sigma-dot-hat", "psi_dot": "psi-dot-hat", "phi_dot": "phi-dot-hat"}
 
@@ -104,8 +116,9 @@ def import_jsbsim():
     try:
         import jsbsim
     except ImportError:
-        raise ImportError("flying an exported aircraft needs JSBSim: `pip install jsbsim` "
-                          "(or `pip install -e .[test]`)") from None
+        raise ImportError(
+            "flying an exported aircraft needs JSBSim: `pip install jsbsim` (or `pip install -e .[test]`)"
+        ) from None
     return jsbsim
 
 
@@ -141,7 +154,9 @@ def standard_density(geometric_m: float) -> float:
     h = float(geometric_m)
     geopotential = _R0 * h / (_R0 + h)
     if not 0.0 <= geopotential <= TROPOPAUSE_M:
-        raise ValueError(f"altitude {h!r} m is outside the troposphere (0 to {_R0 * TROPOPAUSE_M / (_R0 - TROPOPAUSE_M):.6g} m)")
+        raise ValueError(
+            f"altitude {h!r} m is outside the troposphere (0 to {_R0 * TROPOPAUSE_M / (_R0 - TROPOPAUSE_M):.6g} m)"
+        )
     return _RHO0 * (1.0 - _LAPSE * geopotential / _T0) ** _EXPONENT
 
 
@@ -157,11 +172,15 @@ def standard_altitude(density: float) -> StandardAltitude:
     rho = float(density)
     low = _RHO0 * (1.0 - _LAPSE * TROPOPAUSE_M / _T0) ** _EXPONENT
     if not (math.isfinite(rho) and low <= rho <= _RHO0):
-        raise ValueError(f"density {density!r} kg/m^3 is outside JSBSim's standard troposphere: "
-                         f"{low:.6g} (11 km) to {_RHO0:.6g} kg/m^3 (sea level)")
+        raise ValueError(
+            f"density {density!r} kg/m^3 is outside JSBSim's standard troposphere: "
+            f"{low:.6g} (11 km) to {_RHO0:.6g} kg/m^3 (sea level)"
+        )
     geopotential = _T0 / _LAPSE * (1.0 - (rho / _RHO0) ** (1.0 / _EXPONENT))
     geometric = _R0 * geopotential / (_R0 - geopotential)
-    return StandardAltitude(geometric_m=geometric, geometric_ft=geometric / FT, geopotential_m=geopotential, density=rho)
+    return StandardAltitude(
+        geometric_m=geometric, geometric_ft=geometric / FT, geopotential_m=geopotential, density=rho
+    )
 
 
 # ---------------------------------------------------------------------------- range
@@ -183,8 +202,10 @@ def uncovered_range(tables: aero.Tables, sigma_range=(0.0, math.pi), psi_range=(
     out = []
     for name, grid, (lo, hi) in (("sigma", t.sigma, sigma_range), ("psi", t.psi, psi_range)):
         for a, b in _uncovered(float(grid[0]), float(grid[-1]), float(lo), float(hi)):
-            out.append(f"{name} in [{math.degrees(a):.4g}, {math.degrees(b):.4g}] deg (grid "
-                       f"{math.degrees(grid[0]):.4g} to {math.degrees(grid[-1]):.4g} deg)")
+            out.append(
+                f"{name} in [{math.degrees(a):.4g}, {math.degrees(b):.4g}] deg (grid "
+                f"{math.degrees(grid[0]):.4g} to {math.degrees(grid[-1]):.4g} deg)"
+            )
     return out
 
 
@@ -219,15 +240,21 @@ def _table(values, sigma, psi):
     rows = ["          " + " ".join(f"{x!r}" for x in psi)]
     for i, s in enumerate(sigma):
         rows.append(f"  {s!r} " + " ".join(f"{float(v)!r}" for v in values[i]))
-    return ("<table>"
-            f'<independentVar lookup="row">{PREFIX}sigma-rad</independentVar>'
-            f'<independentVar lookup="column">{PREFIX}psi-rad</independentVar>'
-            "<tableData>\n" + "\n".join(rows) + "\n</tableData></table>")
+    return (
+        "<table>"
+        f'<independentVar lookup="row">{PREFIX}sigma-rad</independentVar>'
+        f'<independentVar lookup="column">{PREFIX}psi-rad</independentVar>'
+        "<tableData>\n" + "\n".join(rows) + "\n</tableData></table>"
+    )
 
 
 def _function(name, body, description=""):
-    return (f'  <function name="{PREFIX}{name}">' + (f"<description>{escape(description)}</description>" if description else "")
-            + body + "</function>")
+    return (
+        f'  <function name="{PREFIX}{name}">'
+        + (f"<description>{escape(description)}</description>" if description else "")
+        + body
+        + "</function>"
+    )
 
 
 def _airdata_functions(r_ft, span_ft, sigma_floor):
@@ -240,23 +267,43 @@ def _airdata_functions(r_ft, span_ft, sigma_floor):
         _function("uR-fps", _sum(u, _product(q, _v(rz))), "u of the moment reference point R, ft/s"),
         _function("vR-fps", _sum(v, _product(r, _v(rx)), _product(p, _v(-rz))), "v of R, ft/s"),
         _function("wR-fps", _sum(w, _product(q, _v(-rx))), "w of R, ft/s"),
-        _function("UR-fps", f"<sqrt>{_sum(*(_product(_h(n), _h(n)) for n in ('uR-fps', 'vR-fps', 'wR-fps')))}</sqrt>",
-                  "airspeed of R, ft/s"),
-        _function("sigma-rad", f"<atan2><sqrt>{_sum(_product(_h('vR-fps'), _h('vR-fps')), _product(_h('wR-fps'), _h('wR-fps')))}"
-                  f"</sqrt>{_h('uR-fps')}</atan2>", "sigma = atan2(sqrt(v^2 + w^2), u) of R"),
+        _function(
+            "UR-fps",
+            f"<sqrt>{_sum(*(_product(_h(n), _h(n)) for n in ('uR-fps', 'vR-fps', 'wR-fps')))}</sqrt>",
+            "airspeed of R, ft/s",
+        ),
+        _function(
+            "sigma-rad",
+            f"<atan2><sqrt>{_sum(_product(_h('vR-fps'), _h('vR-fps')), _product(_h('wR-fps'), _h('wR-fps')))}"
+            f"</sqrt>{_h('uR-fps')}</atan2>",
+            "sigma = atan2(sqrt(v^2 + w^2), u) of R",
+        ),
         _function("psi-rad", f"<atan2>{_h('vR-fps')}{_h('wR-fps')}</atan2>", "psi = atan2(v, w) of R"),
         _function("b2U-sec", f"<quotient>{_v(span_ft / 2)}{_h('UR-fps')}</quotient>", "b / 2U_R, s"),
-        _function("sigma-dot-hat", _product(_sum(_product(q, cos_psi), _product(_v(-1), r, sin_psi)), _h("b2U-sec")),
-                  "(q cos psi - r sin psi) b/2U"),
-        _function("phi-dot-hat", _product(f"<quotient>{_sum(_product(q, sin_psi), _product(r, cos_psi))}"
-                                          f"<max><sin>{_h('sigma-rad')}</sin>{_v(math.sin(sigma_floor))}</max></quotient>",
-                                          _h("b2U-sec")),
-                  "(q sin psi + r cos psi) / max(sin sigma, sin sigma_floor) b/2U"),
-        _function("psi-dot-hat", _sum(_product(p, _h("b2U-sec")),
-                                      _product(_v(-1), _h("phi-dot-hat"), f"<cos>{_h('sigma-rad')}</cos>")),
-                  "p b/2U - phi_dot_hat cos sigma"),
-        _function("qbarR-psf", _product(_v(0.5), _p("atmosphere/rho-slugs_ft3"), _h("UR-fps"), _h("UR-fps")),
-                  "dynamic pressure of R, psf"),
+        _function(
+            "sigma-dot-hat",
+            _product(_sum(_product(q, cos_psi), _product(_v(-1), r, sin_psi)), _h("b2U-sec")),
+            "(q cos psi - r sin psi) b/2U",
+        ),
+        _function(
+            "phi-dot-hat",
+            _product(
+                f"<quotient>{_sum(_product(q, sin_psi), _product(r, cos_psi))}"
+                f"<max><sin>{_h('sigma-rad')}</sin>{_v(math.sin(sigma_floor))}</max></quotient>",
+                _h("b2U-sec"),
+            ),
+            "(q sin psi + r cos psi) / max(sin sigma, sin sigma_floor) b/2U",
+        ),
+        _function(
+            "psi-dot-hat",
+            _sum(_product(p, _h("b2U-sec")), _product(_v(-1), _h("phi-dot-hat"), f"<cos>{_h('sigma-rad')}</cos>")),
+            "p b/2U - phi_dot_hat cos sigma",
+        ),
+        _function(
+            "qbarR-psf",
+            _product(_v(0.5), _p("atmosphere/rho-slugs_ft3"), _h("UR-fps"), _h("UR-fps")),
+            "dynamic pressure of R, psf",
+        ),
     ]
     return f
 
@@ -272,20 +319,30 @@ def _coefficient_functions(tables, aircraft):
             terms.append(_product(_h(prop), _table(t.term(term)[k], sigma, psi)))
         funcs.append(_function(f"{k}-wing", _sum(*terms), f"Eq. 1: {k} of the wing about R"))
     inc = aircraft.increments
-    variables = {"beta": _p("aero/beta-rad"), "p": _product(_p("velocities/p-aero-rad_sec"), _p("aero/bi2vel")),
-                 "q": _product(_p("velocities/q-aero-rad_sec"), _p("aero/bi2vel")),
-                 "r": _product(_p("velocities/r-aero-rad_sec"), _p("aero/bi2vel"))}
+    variables = {
+        "beta": _p("aero/beta-rad"),
+        "p": _product(_p("velocities/p-aero-rad_sec"), _p("aero/bi2vel")),
+        "q": _product(_p("velocities/q-aero-rad_sec"), _p("aero/bi2vel")),
+        "r": _product(_p("velocities/r-aero-rad_sec"), _p("aero/bi2vel")),
+    }
     for k in COEFFICIENTS:
         items = [_v(0.0)]
         items += [_product(_v(inc[f"{k}_{x}"]), variables[x]) for x in INCREMENT_VARIABLES if inc.get(f"{k}_{x}", 0.0)]
-        items += [_product(_v(d[k]), _p(f"hialpha/controls/{n}-rad")) for n, d in aircraft.controls.items() if d.get(k, 0.0)]
+        items += [
+            _product(_v(d[k]), _p(f"hialpha/controls/{n}-rad")) for n, d in aircraft.controls.items() if d.get(k, 0.0)
+        ]
         funcs.append(_function(f"d{k}", _sum(*items), f"increment of {k} about the centre of mass"))
     # increment force coefficients along body x, y, z (CD0 along -v_cg / V)
     cd0 = float(inc.get("CD0", 0.0))
     for axis, k, sign, vel in (("x", "CX", 1.0, "u"), ("y", "CY", 1.0, "v"), ("z", "CN", -1.0, "w")):
         drag = _product(_v(-cd0), f"<quotient>{_p(f'velocities/{vel}-aero-fps')}{_p('velocities/vt-fps')}</quotient>")
-        funcs.append(_function(f"f{axis}-inc", _sum(_product(_v(sign), _h(f"d{k}")), drag),
-                               f"increment force along {axis}_B / (qbar S)"))
+        funcs.append(
+            _function(
+                f"f{axis}-inc",
+                _sum(_product(_v(sign), _h(f"d{k}")), drag),
+                f"increment force along {axis}_B / (qbar S)",
+            )
+        )
     return funcs
 
 
@@ -294,9 +351,16 @@ def _axis(name, body):
 
 
 # ---------------------------------------------------------------------------- export
-def export_jsbsim(aircraft: Aircraft, tables: aero.Tables, folder, *, name: str | None = None,
-                  sigma_range=(0.0, math.pi), psi_range=(-math.pi, math.pi),
-                  sigma_floor: float = SIGMA_FLOOR) -> str:
+def export_jsbsim(
+    aircraft: Aircraft,
+    tables: aero.Tables,
+    folder,
+    *,
+    name: str | None = None,
+    sigma_range=(0.0, math.pi),
+    psi_range=(-math.pi, math.pi),
+    sigma_floor: float = SIGMA_FLOOR,
+) -> str:
     """Write a JSBSim aircraft directory for ``aircraft`` flying on ``tables``.
 
     Parameters
@@ -328,14 +392,21 @@ def export_jsbsim(aircraft: Aircraft, tables: aero.Tables, folder, *, name: str 
     if tables.sigma[0] < 0:
         raise ValueError("tables with sigma < 0 (signed sigma) are not supported by the JSBSim export")
     wing = tables.wing
-    for label, a, t in (("span / chord", aircraft.span / aircraft.chord, float(wing["span"]) / float(wing["root_chord"])),
-                        ("area / chord^2", aircraft.area / aircraft.chord**2, float(wing["area"]) / float(wing["root_chord"]) ** 2)):
+    for label, a, t in (
+        ("span / chord", aircraft.span / aircraft.chord, float(wing["span"]) / float(wing["root_chord"])),
+        ("area / chord^2", aircraft.area / aircraft.chord**2, float(wing["area"]) / float(wing["root_chord"]) ** 2),
+    ):
         if not math.isclose(a, t, rel_tol=1e-9):
             raise ValueError(f"the aircraft's {label} = {a:.6g} differs from the tables' wing ({t:.6g})")
     missing = uncovered_range(tables, sigma_range, psi_range)
     if missing:
-        warnings.warn("JSBSim tables clamp: the exported grid does not cover " + "; ".join(missing)
-                      + " (the terms there are those of the grid's edge)", TableRangeWarning, stacklevel=2)
+        warnings.warn(
+            "JSBSim tables clamp: the exported grid does not cover "
+            + "; ".join(missing)
+            + " (the terms there are those of the grid's edge)",
+            TableRangeWarning,
+            stacklevel=2,
+        )
     name = name or "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in aircraft.name) or "aircraft"
     ac = aircraft
     c, b = ac.chord, ac.span
@@ -346,19 +417,39 @@ def export_jsbsim(aircraft: Aircraft, tables: aero.Tables, folder, *, name: str 
     qs_w = (_h("qbarR-psf"), _p("metrics/Sw-sqft"))
     qs_c = (_p("aero/qbar-psf"), _p("metrics/Sw-sqft"))
     # JSBSim moves forces at AERORP to the cg; cancel that for the increments: M += -(r x F_inc)
-    corr = {"ROLL": _product(_v(rz), _h("fy-inc")),
-            "PITCH": _sum(_product(_v(-rz), _h("fx-inc")), _product(_v(rx), _h("fz-inc"))),
-            "YAW": _product(_v(-rx), _h("fy-inc"))}
+    corr = {
+        "ROLL": _product(_v(rz), _h("fy-inc")),
+        "PITCH": _sum(_product(_v(-rz), _h("fx-inc")), _product(_v(rx), _h("fz-inc"))),
+        "YAW": _product(_v(-rx), _h("fy-inc")),
+    }
     axes = [
         _axis("X", _sum(_product(*qs_w, _h("CX-wing")), _product(*qs_c, _h("fx-inc")))),
         _axis("Y", _sum(_product(*qs_w, _h("CY-wing")), _product(*qs_c, _h("fy-inc")))),
         _axis("Z", _sum(_product(_v(-1), *qs_w, _h("CN-wing")), _product(*qs_c, _h("fz-inc")))),
-        _axis("ROLL", _sum(_product(*qs_w, _p("metrics/bw-ft"), _h("Cl-wing")),
-                           _product(*qs_c, _p("metrics/bw-ft"), _h("dCl")), _product(*qs_c, corr["ROLL"]))),
-        _axis("PITCH", _sum(_product(*qs_w, _p("metrics/cbarw-ft"), _h("Cm-wing")),
-                            _product(*qs_c, _p("metrics/cbarw-ft"), _h("dCm")), _product(*qs_c, corr["PITCH"]))),
-        _axis("YAW", _sum(_product(*qs_w, _p("metrics/bw-ft"), _h("Cn-wing")),
-                          _product(*qs_c, _p("metrics/bw-ft"), _h("dCn")), _product(*qs_c, corr["YAW"]))),
+        _axis(
+            "ROLL",
+            _sum(
+                _product(*qs_w, _p("metrics/bw-ft"), _h("Cl-wing")),
+                _product(*qs_c, _p("metrics/bw-ft"), _h("dCl")),
+                _product(*qs_c, corr["ROLL"]),
+            ),
+        ),
+        _axis(
+            "PITCH",
+            _sum(
+                _product(*qs_w, _p("metrics/cbarw-ft"), _h("Cm-wing")),
+                _product(*qs_c, _p("metrics/cbarw-ft"), _h("dCm")),
+                _product(*qs_c, corr["PITCH"]),
+            ),
+        ),
+        _axis(
+            "YAW",
+            _sum(
+                _product(*qs_w, _p("metrics/bw-ft"), _h("Cn-wing")),
+                _product(*qs_c, _p("metrics/bw-ft"), _h("dCn")),
+                _product(*qs_c, corr["YAW"]),
+            ),
+        ),
     ]
     k_spring = 200.0 * ac.mass * 9.80665 / c  # N/m: static deflection ~ c / 600 per contact
     k_damp = 2.0 * math.sqrt(k_spring * ac.mass)
@@ -367,9 +458,11 @@ def export_jsbsim(aircraft: Aircraft, tables: aero.Tables, folder, *, name: str 
         f"<z>0.0</z></location><static_friction>0.8</static_friction><dynamic_friction>0.5</dynamic_friction>"
         f'<spring_coeff unit="LBS/FT">{_f(k_spring * FT / LBF)}</spring_coeff>'
         f'<damping_coeff unit="LBS/FT/SEC">{_f(k_damp * FT / LBF)}</damping_coeff></contact>\n'
-        for n, x, y in (("APEX", 0.0, 0.0), ("LEFT_TIP", c, -b / 2), ("RIGHT_TIP", c, b / 2)))
+        for n, x, y in (("APEX", 0.0, 0.0), ("LEFT_TIP", c, -b / 2), ("RIGHT_TIP", c, b / 2))
+    )
     controls = "".join(f'  <property value="0">hialpha/controls/{escape(n)}-rad</property>\n' for n in ac.controls)
-    xml = f"""<?xml version="1.0"?>
+    xml = (
+        f"""<?xml version="1.0"?>
 <!-- Written by flightsim.jsbsim_export (hialpha {escape(str(tables.version))}): {escape(ac.name)} on the
      Tobak-Schiff tables (docs/interop.md).  sigma, psi and the Eq. (1) rates are recomputed from
      JSBSim's velocities and body rates as in flightsim.airdata; tables clamp outside the grid
@@ -393,10 +486,13 @@ def export_jsbsim(aircraft: Aircraft, tables: aero.Tables, folder, *, name: str 
 {contacts} </ground_reactions>
  <propulsion/>
  <aerodynamics>
-{controls}""" + "\n".join(_airdata_functions(r_ft, b / FT, sigma_floor) + _coefficient_functions(tables, ac) + axes) + """
+{controls}"""
+        + "\n".join(_airdata_functions(r_ft, b / FT, sigma_floor) + _coefficient_functions(tables, ac) + axes)
+        + """
  </aerodynamics>
 </fdm_config>
 """
+    )
     path = os.path.join(os.fspath(folder), name)
     os.makedirs(path, exist_ok=True)
     with open(os.path.join(path, name + ".xml"), "w") as fh:
@@ -410,10 +506,23 @@ def export_jsbsim(aircraft: Aircraft, tables: aero.Tables, folder, *, name: str 
 ADAMS_BASHFORTH_4 = 5
 
 
-def export_jsbsim_script(aircraft: Aircraft, tables: aero.Tables, root, *, speed: float, sigma: float,
-                         psi: float = 0.0, euler=(0.0, 0.0, 0.0), omega_b=(0.0, 0.0, 0.0), inputs=None,
-                         duration: float = 5.0, dt: float = 1e-3, latitude_deg: float = 45.0,
-                         name: str | None = None, **export_options) -> str:
+def export_jsbsim_script(
+    aircraft: Aircraft,
+    tables: aero.Tables,
+    root,
+    *,
+    speed: float,
+    sigma: float,
+    psi: float = 0.0,
+    euler=(0.0, 0.0, 0.0),
+    omega_b=(0.0, 0.0, 0.0),
+    inputs=None,
+    duration: float = 5.0,
+    dt: float = 1e-3,
+    latitude_deg: float = 45.0,
+    name: str | None = None,
+    **export_options,
+) -> str:
     """Write a JSBSim root folder that flies the aircraft as exported: ``JSBSim --root=<root>
     --script=scripts/<name>.xml``.
 
@@ -434,8 +543,10 @@ def export_jsbsim_script(aircraft: Aircraft, tables: aero.Tables, root, *, speed
             raise ValueError(f"{label} must be a positive number, got {v!r}")
     values = [sigma, psi, *euler, *omega_b, latitude_deg]
     if len(values) != 9 or not all(isinstance(v, (int, float, np.floating)) and math.isfinite(v) for v in values):
-        raise ValueError(f"sigma, psi, euler (3), omega_b (3) and latitude_deg must be finite numbers, got "
-                         f"sigma={sigma!r}, psi={psi!r}, euler={euler!r}, omega_b={omega_b!r}, latitude_deg={latitude_deg!r}")
+        raise ValueError(
+            f"sigma, psi, euler (3), omega_b (3) and latitude_deg must be finite numbers, got "
+            f"sigma={sigma!r}, psi={psi!r}, euler={euler!r}, omega_b={omega_b!r}, latitude_deg={latitude_deg!r}"
+        )
     inputs = dict(inputs or {})
     unknown = sorted(set(inputs) - set(aircraft.control_names))
     if unknown:
@@ -444,23 +555,36 @@ def export_jsbsim_script(aircraft: Aircraft, tables: aero.Tables, root, *, speed
     name = export_jsbsim(aircraft, tables, os.path.join(root, "aircraft"), name=name, **export_options)
     u, v, w = speed * np.array([math.cos(sigma), math.sin(sigma) * math.sin(psi), math.sin(sigma) * math.cos(psi)])
     altitude = standard_altitude(aircraft.density)
-    ic = [("ubody", "FT/SEC", u / FT), ("vbody", "FT/SEC", v / FT), ("wbody", "FT/SEC", w / FT),
-          ("latitude", "DEG", latitude_deg), ("longitude", "DEG", 0.0),
-          *((k, "RAD", a) for k, a in zip(("phi", "theta", "psi"), euler)),
-          ("altitude", "FT", altitude.geometric_ft),
-          *((k, "RAD/SEC", r) for k, r in zip("pqr", omega_b))]
+    ic = [
+        ("ubody", "FT/SEC", u / FT),
+        ("vbody", "FT/SEC", v / FT),
+        ("wbody", "FT/SEC", w / FT),
+        ("latitude", "DEG", latitude_deg),
+        ("longitude", "DEG", 0.0),
+        *((k, "RAD", a) for k, a in zip(("phi", "theta", "psi"), euler)),
+        ("altitude", "FT", altitude.geometric_ft),
+        *((k, "RAD/SEC", r) for k, r in zip("pqr", omega_b)),
+    ]
     with open(os.path.join(root, "aircraft", name, f"{name}_init.xml"), "w") as fh:
-        fh.write(f'<?xml version="1.0"?>\n<initialize name="{name}_init">\n'
-                 + "".join(f'  <{k} unit="{unit}">{_f(x)}</{k}>\n' for k, unit, x in ic) + "</initialize>\n")
-    settings = [(f"simulation/integrator/{a}/{b}", ADAMS_BASHFORTH_4)
-                for a in ("rate", "position") for b in ("rotational", "translational")]
+        fh.write(
+            f'<?xml version="1.0"?>\n<initialize name="{name}_init">\n'
+            + "".join(f'  <{k} unit="{unit}">{_f(x)}</{k}>\n' for k, unit, x in ic)
+            + "</initialize>\n"
+        )
+    settings = [
+        (f"simulation/integrator/{a}/{b}", ADAMS_BASHFORTH_4)
+        for a in ("rate", "position")
+        for b in ("rotational", "translational")
+    ]
     settings += [(f"hialpha/controls/{k}-rad", float(x)) for k, x in inputs.items()]
     os.makedirs(os.path.join(root, "scripts"), exist_ok=True)
     script = os.path.join(root, "scripts", f"{name}.xml")
     with open(script, "w") as fh:
-        fh.write(f'<?xml version="1.0"?>\n<runscript name="{escape(name)} from flightsim">\n'
-                 f'  <use aircraft="{name}" initialize="{name}_init"/>\n'
-                 f'  <run start="0.0" end="{_f(duration)}" dt="{_f(dt)}">\n'
-                 + "".join(f'    <property value="{_f(x)}">{p}</property>\n' for p, x in settings)
-                 + "  </run>\n</runscript>\n")
+        fh.write(
+            f'<?xml version="1.0"?>\n<runscript name="{escape(name)} from flightsim">\n'
+            f'  <use aircraft="{name}" initialize="{name}_init"/>\n'
+            f'  <run start="0.0" end="{_f(duration)}" dt="{_f(dt)}">\n'
+            + "".join(f'    <property value="{_f(x)}">{p}</property>\n' for p, x in settings)
+            + "  </run>\n</runscript>\n"
+        )
     return script

@@ -198,8 +198,9 @@ def jacobians(system: FlightSystem, x, u) -> tuple:
     xdot = f(xs, us)
     jac = ca.Function("rhs_jacobians", [xs, us], [ca.jacobian(xdot, xs), ca.jacobian(xdot, us)])
     a, b = jac(np.asarray(x, dtype=float), np.asarray(u, dtype=float))
-    return np.array(a, dtype=float).reshape(f.size1_in(0), f.size1_in(0)), \
-        np.array(b, dtype=float).reshape(f.size1_in(0), f.size1_in(1))
+    return np.array(a, dtype=float).reshape(f.size1_in(0), f.size1_in(0)), np.array(b, dtype=float).reshape(
+        f.size1_in(0), f.size1_in(1)
+    )
 
 
 def _mode(name, lam, vec):
@@ -226,10 +227,14 @@ def _qmul(a, b):
     """Hamilton product of quaternions (scalar first), complex entries allowed."""
     a0, a1, a2, a3 = a
     b0, b1, b2, b3 = b
-    return np.array([a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
-                     a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
-                     a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1,
-                     a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0])
+    return np.array(
+        [
+            a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
+            a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
+            a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1,
+            a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0,
+        ]
+    )
 
 
 def mode_shape(state, eigenvector) -> dict:
@@ -264,9 +269,17 @@ def mode_shape(state, eigenvector) -> dict:
     da = 2.0 * _qmul(conj, e[rigid_body.QUATERNION])[1:]
     roll, pitch, _ = rigid_body.euler_from_quaternion(quat)
     heading = (math.sin(roll) * da[1] + math.cos(roll) * da[2]) / math.cos(pitch)
-    return {"speed": u0 * dv[0] + w0 * dv[2], "sigma": u0 * dv[2] - w0 * dv[0], "beta": dv[1],
-            "bank": da[0] + math.sin(pitch) * heading, "pitch": math.cos(roll) * da[1] - math.sin(roll) * da[2],
-            "heading": heading, "p": e[10], "q": e[11], "r": e[12]}
+    return {
+        "speed": u0 * dv[0] + w0 * dv[2],
+        "sigma": u0 * dv[2] - w0 * dv[0],
+        "beta": dv[1],
+        "bank": da[0] + math.sin(pitch) * heading,
+        "pitch": math.cos(roll) * da[1] - math.sin(roll) * da[2],
+        "heading": heading,
+        "p": e[10],
+        "q": e[11],
+        "r": e[12],
+    }
 
 
 def _speed_ratio(shape):
@@ -323,8 +336,7 @@ def _lateral_names(lin_x, eigenvalues, eigenvectors, indices) -> dict:
     real = [i for i in indices if i not in pairs]
     dutch = sorted((i for i in pairs if sideslip(i) >= DUTCH_ROLL_MIN_SIDESLIP), key=lambda i: -sideslip(i))[:1]
     roll = sorted((i for i in real if bank_share(i) >= 1.0), key=lambda i: -bank_share(i))[:1]
-    spiral = sorted((i for i in real if bank_share(i) < 1.0 and sideslip(i) < SPIRAL_MAX_SIDESLIP),
-                    key=bank_share)[:1]
+    spiral = sorted((i for i in real if bank_share(i) < 1.0 and sideslip(i) < SPIRAL_MAX_SIDESLIP), key=bank_share)[:1]
     names = {}
     for i in indices:
         if i in dutch:
@@ -480,8 +492,16 @@ def linearize(system: FlightSystem, trim=None, *, state=None, inputs=None, name:
     if spin_rate != 0.0:
         a = a - spin_rate * yaw_generator()
     n = a.shape[0]
-    ss = control.ss(a, b, np.eye(n), np.zeros(b.shape), states=list(system.state_names),
-                    inputs=list(system.input_names) or 0, outputs=list(system.state_names), name=name)
+    ss = control.ss(
+        a,
+        b,
+        np.eye(n),
+        np.zeros(b.shape),
+        states=list(system.state_names),
+        inputs=list(system.input_names) or 0,
+        outputs=list(system.state_names),
+        name=name,
+    )
     lam, vec = np.linalg.eig(a)
     if isinstance(system.rig, FreeFlight) and spin_rate != 0.0:
         modes = _classify_spin(x, lam, vec)
@@ -491,10 +511,31 @@ def linearize(system: FlightSystem, trim=None, *, state=None, inputs=None, name:
         modes = _classify_rig(system.rig, lam, vec)
     else:  # pragma: no cover - every rig with states is one of the two
         modes = [_mode("mode", lam[i], vec[:, i]) for i in _pairs(lam, vec)]
-    return Linearization(ss, _ro(a), _ro(b), _ro(x), _ro(u), system.state_names, system.state_units,
-                         system.input_names, _ro(lam), _ro(vec), tuple(modes))
+    return Linearization(
+        ss,
+        _ro(a),
+        _ro(b),
+        _ro(x),
+        _ro(u),
+        system.state_names,
+        system.state_units,
+        system.input_names,
+        _ro(lam),
+        _ro(vec),
+        tuple(modes),
+    )
 
 
-__all__ = ["DUTCH_ROLL_MIN_SIDESLIP", "PHUGOID_MIN_SPEED_RATIO", "SHORT_PERIOD_MAX_SPEED_RATIO",
-           "SPIRAL_MAX_SIDESLIP", "Linearization", "Mode", "free_flight_modes", "jacobians", "linearize", "mode_shape",
-           "yaw_generator"]
+__all__ = [
+    "DUTCH_ROLL_MIN_SIDESLIP",
+    "PHUGOID_MIN_SPEED_RATIO",
+    "SHORT_PERIOD_MAX_SPEED_RATIO",
+    "SPIRAL_MAX_SIDESLIP",
+    "Linearization",
+    "Mode",
+    "free_flight_modes",
+    "jacobians",
+    "linearize",
+    "mode_shape",
+    "yaw_generator",
+]

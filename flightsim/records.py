@@ -6,9 +6,16 @@ from __future__ import annotations
 import math
 
 #: Columns of the mode table, ``(key, header with unit)``.
-MODE_COLUMNS = (("name", "mode"), ("eigenvalue_real_1_s", "Re lambda [1/s]"), ("eigenvalue_imag_1_s", "Im lambda [1/s]"),
-                ("damping_ratio", "damping [-]"), ("natural_frequency_rad_s", "omega_n [rad/s]"),
-                ("period_s", "period [s]"), ("time_to_half_s", "t_half [s]"), ("time_to_double_s", "t_double [s]"))
+MODE_COLUMNS = (
+    ("name", "mode"),
+    ("eigenvalue_real_1_s", "Re lambda [1/s]"),
+    ("eigenvalue_imag_1_s", "Im lambda [1/s]"),
+    ("damping_ratio", "damping [-]"),
+    ("natural_frequency_rad_s", "omega_n [rad/s]"),
+    ("period_s", "period [s]"),
+    ("time_to_half_s", "t_half [s]"),
+    ("time_to_double_s", "t_double [s]"),
+)
 
 
 def finite_or_none(v):
@@ -19,11 +26,16 @@ def finite_or_none(v):
 
 def mode_record(mode) -> dict:
     """One :class:`flightsim.Mode` as a flat dict (keys of :data:`MODE_COLUMNS`; inf, nan as None)."""
-    return {"name": mode.name, "eigenvalue_real_1_s": float(mode.eigenvalue.real),
-            "eigenvalue_imag_1_s": float(mode.eigenvalue.imag),
-            "damping_ratio": finite_or_none(mode.damping_ratio),
-            "natural_frequency_rad_s": float(mode.natural_frequency), "period_s": finite_or_none(mode.period),
-            "time_to_half_s": finite_or_none(mode.time_to_half), "time_to_double_s": finite_or_none(mode.time_to_double)}
+    return {
+        "name": mode.name,
+        "eigenvalue_real_1_s": float(mode.eigenvalue.real),
+        "eigenvalue_imag_1_s": float(mode.eigenvalue.imag),
+        "damping_ratio": finite_or_none(mode.damping_ratio),
+        "natural_frequency_rad_s": float(mode.natural_frequency),
+        "period_s": finite_or_none(mode.period),
+        "time_to_half_s": finite_or_none(mode.time_to_half),
+        "time_to_double_s": finite_or_none(mode.time_to_double),
+    }
 
 
 def is_flight_mode(mode) -> bool:
@@ -32,8 +44,15 @@ def is_flight_mode(mode) -> bool:
 
 
 #: The trim variables that are not angles: name -> the unit suffix of their record key.
-_NOT_ANGLES = {"speed": "m_s", "spin_rate": "rad_s", "radius": "m", "descent_rate": "m_s",
-               "sigma_dot_hat": "b_2U", "psi_dot_hat": "b_2U", "phi_dot_hat": "b_2U"}
+_NOT_ANGLES = {
+    "speed": "m_s",
+    "spin_rate": "rad_s",
+    "radius": "m",
+    "descent_rate": "m_s",
+    "sigma_dot_hat": "b_2U",
+    "psi_dot_hat": "b_2U",
+    "phi_dot_hat": "b_2U",
+}
 
 
 def trim_variables_record(trim) -> dict:

@@ -141,8 +141,12 @@ def euler_quaternion_entries(roll, pitch, yaw, cos=np.cos, sin=np.sin):
     numpy arrays with the default ``cos``/``sin``, casadi expressions with ``ca.cos``/``ca.sin``."""
     cr, sr, cp, sp = cos(0.5 * roll), sin(0.5 * roll), cos(0.5 * pitch), sin(0.5 * pitch)
     cy, sy = cos(0.5 * yaw), sin(0.5 * yaw)
-    return (cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
-            cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy)
+    return (
+        cr * cp * cy + sr * sp * sy,
+        sr * cp * cy - cr * sp * sy,
+        cr * sp * cy + sr * cp * sy,
+        cr * cp * sy - sr * sp * cy,
+    )
 
 
 def quaternion_from_euler(roll, pitch, yaw) -> np.ndarray:

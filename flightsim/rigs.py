@@ -152,8 +152,9 @@ class FreeFlight(Rig):
         return x
 
     @staticmethod
-    def initial_state(speed, sigma=0.0, psi=0.0, *, euler=(0.0, 0.0, 0.0), omega_b=(0.0, 0.0, 0.0),
-                      position_e=(0.0, 0.0, -100.0)) -> np.ndarray:
+    def initial_state(
+        speed, sigma=0.0, psi=0.0, *, euler=(0.0, 0.0, 0.0), omega_b=(0.0, 0.0, 0.0), position_e=(0.0, 0.0, -100.0)
+    ) -> np.ndarray:
         """A state vector: centre-of-mass velocity from airspeed and aerodynamic angles.
 
         Parameters
@@ -214,8 +215,18 @@ class OneAxisRig(Rig):
     C_b_from_w (U, 0, 0).
     """
 
-    def __init__(self, aircraft: Aircraft, axis: str, sigma0: float, speed: float, psi0: float = 0.0, *,
-                 pivot: float | None = None, inertia: float | None = None, damping: float = 0.0):
+    def __init__(
+        self,
+        aircraft: Aircraft,
+        axis: str,
+        sigma0: float,
+        speed: float,
+        psi0: float = 0.0,
+        *,
+        pivot: float | None = None,
+        inertia: float | None = None,
+        damping: float = 0.0,
+    ):
         if not isinstance(aircraft, Aircraft):
             raise TypeError(f"aircraft must be a flightsim.Aircraft, got {type(aircraft).__name__}")
         if axis not in _AXES:
@@ -257,8 +268,10 @@ class OneAxisRig(Rig):
 
     def __repr__(self):
         kind = "free-to-roll" if self.axis == "x" else "free-to-pitch"
-        return (f"OneAxisRig({kind}, sigma0 = {math.degrees(self.sigma0):.4g} deg, psi0 = "
-                f"{math.degrees(self.psi0):.4g} deg, U = {self.speed:g} m/s, I = {self.inertia:.4g} kg m^2)")
+        return (
+            f"OneAxisRig({kind}, sigma0 = {math.degrees(self.sigma0):.4g} deg, psi0 = "
+            f"{math.degrees(self.psi0):.4g} deg, U = {self.speed:g} m/s, I = {self.inertia:.4g} kg m^2)"
+        )
 
 
 def free_to_roll(aircraft: Aircraft, sigma: float, speed: float, psi0: float = 0.0, **kwargs) -> OneAxisRig:

@@ -62,9 +62,18 @@ def _spin_problem(system, sigma, coning_rate, rate_box, pitch_input, roll_input,
     w_b = omega * g_b
     # attitude: bank phi, pitch theta, heading 0
     quat = euler_quaternion_entries(phi, theta, 0, ca.cos, ca.sin)
-    x = ca.vertcat(0, 0, -altitude,
-                   v * ca.cos(sigma), v * ca.sin(sigma) * ca.sin(psi), v * ca.sin(sigma) * ca.cos(psi),
-                   *quat, w_b[0], w_b[1], w_b[2])
+    x = ca.vertcat(
+        0,
+        0,
+        -altitude,
+        v * ca.cos(sigma),
+        v * ca.sin(sigma) * ca.sin(psi),
+        v * ca.sin(sigma) * ca.cos(psi),
+        *quat,
+        w_b[0],
+        w_b[1],
+        w_b[2],
+    )
     if names_in:
         u = ca.vertcat(*[u_free[k] if k in u_free else ca.DM(u_fixed[i]) for i, k in enumerate(names_in)])
     else:
@@ -76,10 +85,18 @@ def _spin_problem(system, sigma, coning_rate, rate_box, pitch_input, roll_input,
         xd = system.rhs(0.0, xs, us)  # the position rows: the flight velocity in earth axes
         air = system.outputs(xs, us)["airdata"]
         horizontal = math.hypot(xd[0], xd[1])
-        return {"sigma": sigma, "spin_rate": om, "radius": horizontal / abs(om) if om != 0 else math.inf,
-                "descent_rate": float(xd[2]), "gamma": math.atan2(-xd[2], horizontal),
-                "sigma_ref": float(air[0]), "psi_ref": float(air[1]), "sigma_dot_hat": float(air[2]),
-                "psi_dot_hat": float(air[3]), "phi_dot_hat": float(air[4])}
+        return {
+            "sigma": sigma,
+            "spin_rate": om,
+            "radius": horizontal / abs(om) if om != 0 else math.inf,
+            "descent_rate": float(xd[2]),
+            "gamma": math.atan2(-xd[2], horizontal),
+            "sigma_ref": float(air[0]),
+            "psi_ref": float(air[1]),
+            "sigma_dot_hat": float(air[2]),
+            "psi_dot_hat": float(air[3]),
+            "phi_dot_hat": float(air[4]),
+        }
 
     return z, names, units, x, u, [b[0] for b in bnds], [b[1] for b in bnds], derived
 
@@ -88,11 +105,21 @@ def _clip(z0, lbz, ubz):
     return [min(max(float(g), lo), hi) for g, lo, hi in zip(z0, lbz, ubz)]
 
 
-def trim_spin(system: FlightSystem, *, sigma: float, coning_rate: float | None = None, direction: int = 1,
-              rate_bounds: tuple = (0.05, 10.0), n_scan: int = 30, pitch_input: str = "delta_e",
-              roll_input: str = "delta_a", inputs: dict | None = None,
-              input_bounds: tuple = (-DEFAULT_INPUT_BOUND, DEFAULT_INPUT_BOUND),
-              altitude: float = 100.0, tol: float = DEFAULT_TOL) -> TrimResult:
+def trim_spin(
+    system: FlightSystem,
+    *,
+    sigma: float,
+    coning_rate: float | None = None,
+    direction: int = 1,
+    rate_bounds: tuple = (0.05, 10.0),
+    n_scan: int = 30,
+    pitch_input: str = "delta_e",
+    roll_input: str = "delta_a",
+    inputs: dict | None = None,
+    input_bounds: tuple = (-DEFAULT_INPUT_BOUND, DEFAULT_INPUT_BOUND),
+    altitude: float = 100.0,
+    tol: float = DEFAULT_TOL,
+) -> TrimResult:
     """Steady spin (steady coning about the earth vertical: a descending helix) in free flight.
 
     In a steady spin the body sees a constant velocity, constant rates and a constant gravity
@@ -199,8 +226,9 @@ def trim_spin(system: FlightSystem, *, sigma: float, coning_rate: float | None =
 
     def solve_at(rate, z0):
         """The given-rate spin (unknowns V, psi, pitch input, theta, phi, roll input)."""
-        z, names, units, x, u, lbz, ubz, derived = _spin_problem(system, sigma, rate, rate_box, pitch_input,
-                                                                  roll_input, u_fixed, u_box, altitude)
+        z, names, units, x, u, lbz, ubz, derived = _spin_problem(
+            system, sigma, rate, rate_box, pitch_input, roll_input, u_fixed, u_box, altitude
+        )
         return _solve(system, "spin", z, names, units, x, u, lbz, ubz, _clip(z0, lbz, ubz), rows, rows, tol, derived)
 
     def z_of(res):  # the given-rate unknowns of a result
@@ -208,17 +236,31 @@ def trim_spin(system: FlightSystem, *, sigma: float, coning_rate: float | None =
         return [v["speed"], v["psi"], v[pitch_input], v["theta"], v["phi"], v[roll_input]]
 
     if not box["sigma"][0] <= sigma <= box["sigma"][1]:
-        z, names, units, x, u, lbz, ubz, _ = _spin_problem(system, sigma, coning_rate if given else None, rate_box,
-                                                            pitch_input, roll_input, u_fixed, u_box, altitude)
+        z, names, units, x, u, lbz, ubz, _ = _spin_problem(
+            system, sigma, coning_rate if given else None, rate_box, pitch_input, roll_input, u_fixed, u_box, altitude
+        )
         z0 = _clip([1.0, 0.0, 0.0, 0.5 * sigma, 0.0, 0.0], lbz, ubz)
         xu = ca.Function("spin_state", [z], [x, u])(z0)
         xf, uf = (np.asarray(val, dtype=float).reshape(-1) for val in xu)
-        return _fail(system, "spin", xf, uf, "spin trim refused: " + _box_message("sigma", sigma, *box["sigma"]),
-                     rows, {**dict(zip(names, z0)), "sigma": sigma})
+        return _fail(
+            system,
+            "spin",
+            xf,
+            uf,
+            "spin trim refused: " + _box_message("sigma", sigma, *box["sigma"]),
+            rows,
+            {**dict(zip(names, z0)), "sigma": sigma},
+        )
 
-    glide = trim_glide(system, sigma=sigma, pitch_input=pitch_input,
-                       inputs={k: float(u_fixed[i]) for i, k in enumerate(names_in) if k != pitch_input},
-                       input_bounds=u_box, altitude=altitude, tol=tol)
+    glide = trim_glide(
+        system,
+        sigma=sigma,
+        pitch_input=pitch_input,
+        inputs={k: float(u_fixed[i]) for i, k in enumerate(names_in) if k != pitch_input},
+        input_bounds=u_box,
+        altitude=altitude,
+        tol=tol,
+    )
     gv = glide.variables
     start = [gv["speed"], 0.0, gv[pitch_input], gv["theta"], 0.0, float(u_fixed[k_roll])]
     gravity = system.rig.gravity
@@ -264,18 +306,28 @@ def trim_spin(system: FlightSystem, *, sigma: float, coning_rate: float | None =
     # a crossing next to a rate that did not trim (a bound in the way) leaves no bracket: also
     # try the turns at the ends of each run of the scan that trimmed, least roll input first
     # (not the slowest rate of the scan: from there ipopt slides to the glide)
-    ends = [j for j in range(len(scan)) if scan[j][0] != scan_rates[0] and (
-        j == 0 or j == len(scan) - 1 or scan_rates.index(scan[j - 1][0]) != scan_rates.index(scan[j][0]) - 1
-        or scan_rates.index(scan[j + 1][0]) != scan_rates.index(scan[j][0]) + 1)]
+    ends = [
+        j
+        for j in range(len(scan))
+        if scan[j][0] != scan_rates[0]
+        and (
+            j == 0
+            or j == len(scan) - 1
+            or scan_rates.index(scan[j - 1][0]) != scan_rates.index(scan[j][0]) - 1
+            or scan_rates.index(scan[j + 1][0]) != scan_rates.index(scan[j][0]) + 1
+        )
+    ]
     for j in sorted(ends, key=lambda j: abs(need[j])):
         zj = z_of(scan[j][1])
         guesses.append([zj[0], zj[1], scan[j][0], zj[3], zj[4], zj[2]])
-    z, names, units, x, u, lbz, ubz, derived = _spin_problem(system, sigma, None, rate_box, pitch_input,
-                                                              roll_input, u_fixed, u_box, altitude)
+    z, names, units, x, u, lbz, ubz, derived = _spin_problem(
+        system, sigma, None, rate_box, pitch_input, roll_input, u_fixed, u_box, altitude
+    )
     attempt = None
     for guess in guesses:
-        attempt = _solve(system, "spin", z, names, units, x, u, lbz, ubz, _clip(guess, lbz, ubz), rows, rows, tol,
-                         derived)
+        attempt = _solve(
+            system, "spin", z, names, units, x, u, lbz, ubz, _clip(guess, lbz, ubz), rows, rows, tol, derived
+        )
         if attempt.success:
             return attempt
     # no crossing: report the closest steady turn of the scan, or the glide
@@ -283,15 +335,21 @@ def trim_spin(system: FlightSystem, *, sigma: float, coning_rate: float | None =
         j = int(np.argmin(np.abs(need)))
         rate, closest = scan[j]
         span = (min(need) + held, max(need) + held)
-        why = (f"spin trim failed: no steady spin with {roll_input} = {math.degrees(held):.6g} deg at sigma = "
-               f"{math.degrees(sigma):.6g} deg: the steady turns found for |Omega| in {abs(scan[0][0]):.3g}.."
-               f"{abs(scan[-1][0]):.3g} rad/s (direction {direction:+d}) need {roll_input} from "
-               f"{math.degrees(span[0]):.4g} to {math.degrees(span[1]):.4g} deg (the other rates are outside the "
-               f"tables' box or the input bounds); give coning_rate to trim a turn with {roll_input}")
+        why = (
+            f"spin trim failed: no steady spin with {roll_input} = {math.degrees(held):.6g} deg at sigma = "
+            f"{math.degrees(sigma):.6g} deg: the steady turns found for |Omega| in {abs(scan[0][0]):.3g}.."
+            f"{abs(scan[-1][0]):.3g} rad/s (direction {direction:+d}) need {roll_input} from "
+            f"{math.degrees(span[0]):.4g} to {math.degrees(span[1]):.4g} deg (the other rates are outside the "
+            f"tables' box or the input bounds); give coning_rate to trim a turn with {roll_input}"
+        )
         if attempt is not None:
             why += f" (the free spin from the nearest turn: {attempt.message.removeprefix('spin trim failed: ')})"
         return dataclasses.replace(closest, success=False, message=why)
     return dataclasses.replace(
-        glide, kind="spin", success=False, equilibrium_rows=rows,
+        glide,
+        kind="spin",
+        success=False,
+        equilibrium_rows=rows,
         message=f"spin trim failed: no steady turn found at sigma = {math.degrees(sigma):.6g} deg for |Omega| >= "
-                f"{lo_r:.3g} rad/s (last attempt: {res.message})")
+        f"{lo_r:.3g} rad/s (last attempt: {res.message})",
+    )

@@ -81,8 +81,9 @@ class SteppedAero(AeroBlock):
         u = ca.SX.sym("u", len(self.control_names))
         f_inc, m_inc, _ = ac.increment_loads_sym(v, w, u)
         self._inc = Numeric(ca.Function("increments", [v, w, u], [ca.vertcat(f_inc, m_inc)]))
-        self._coef = Numeric(ca.Function("coefficients", [v, f, m],
-                                         [ca.vertcat(*_coefficients_sym(f, m, ca.sqrt(ca.sumsqr(v)), ac))]))
+        self._coef = Numeric(
+            ca.Function("coefficients", [v, f, m], [ca.vertcat(*_coefficients_sym(f, m, ca.sqrt(ca.sumsqr(v)), ac))])
+        )
 
     def _take_step(self, state, dt, v_ref_b, omega_b, airdata):  # pragma: no cover - interface
         """Advance ``state`` in place by ``dt`` to the reference point's motion; return
@@ -106,15 +107,22 @@ class SteppedAero(AeroBlock):
         now = self._state_time(state)
         dt = t - now
         if not dt > 1e-12 * max(1.0, abs(t)):
-            raise ValueError(f"the block is at t = {now!r} s; a step needs a later time, got {t!r} "
-                             "(its history cannot be re-run)")
+            raise ValueError(
+                f"the block is at t = {now!r} s; a step needs a later time, got {t!r} (its history cannot be re-run)"
+            )
         if abs(dt - self.dt) <= 1e-9 * self.dt:
             dt = self.dt  # the nominal step exactly, whatever the rounding of the times
         v_ref, air = self._kin(v_cg_b, omega_b)
         force, moment, wing = self._take_step(state, dt, v_ref, omega_b, air)
         history = self._transfer(force, moment)[0]
-        return Step(state, float(self._state_time(state)), history, dict(wing), air,
-                    (np.array(v_cg_b, dtype=float), np.array(omega_b, dtype=float)))
+        return Step(
+            state,
+            float(self._state_time(state)),
+            history,
+            dict(wing),
+            air,
+            (np.array(v_cg_b, dtype=float), np.array(omega_b, dtype=float)),
+        )
 
     def trial(self, t, v_cg_b, omega_b) -> Step:
         """Take the next step (to time ``t``) on a copy of the state, leaving the block unchanged."""
@@ -137,8 +145,13 @@ class SteppedAero(AeroBlock):
         inc = self._inc(v, w, u)[0]
         total = step.history_b + inc
         coeff = self._coef(v, total[:3], total[3:])[0]
-        return AeroLoads(total[:3].copy(), total[3:].copy(), dict(zip(COEFFICIENTS, coeff.tolist())),
-                         dict(step.wing_coefficients), dict(zip(AIRDATA, step.airdata.tolist())))
+        return AeroLoads(
+            total[:3].copy(),
+            total[3:].copy(),
+            dict(zip(COEFFICIENTS, coeff.tolist())),
+            dict(step.wing_coefficients),
+            dict(zip(AIRDATA, step.airdata.tolist())),
+        )
 
     def loads(self, t, v_cg_b, omega_b, u=None) -> AeroLoads:
         """Advance the block to time ``t`` with this motion and return the loads.
@@ -153,8 +166,9 @@ class SteppedAero(AeroBlock):
         last = self._last
         if last is not None and abs(t - last.time) <= 1e-9 * self.dt:
             if not (np.array_equal(last.kinematics[0], v) and np.array_equal(last.kinematics[1], w)):
-                raise ValueError(f"the block already stepped to t = {t!r} s with another motion; its history "
-                                 "cannot be re-run")
+                raise ValueError(
+                    f"the block already stepped to t = {t!r} s with another motion; its history cannot be re-run"
+                )
             return self.assemble(last, uu)
         return self.assemble(self.advance(t, v, w), uu)
 
@@ -189,14 +203,24 @@ class CoupledVLMAero(SteppedAero):
     :func:`flightsim.airdata.eq1_inputs_sym`) for the trajectories.
     """
 
-    def __init__(self, wing: vlm.Wing, aircraft: Aircraft, *, separation: bool = True,
-                 options: vlm.SolverOptions | None = None, speed: float = 1.0):
+    def __init__(
+        self,
+        wing: vlm.Wing,
+        aircraft: Aircraft,
+        *,
+        separation: bool = True,
+        options: vlm.SolverOptions | None = None,
+        speed: float = 1.0,
+    ):
         if not isinstance(wing, vlm.Wing):
             raise TypeError(f"wing must be a vlm.Wing, got {type(wing).__name__}")
         if not isinstance(aircraft, Aircraft):
             raise TypeError(f"aircraft must be a flightsim.Aircraft, got {type(aircraft).__name__}")
-        for name, a, w in (("area", aircraft.area, wing.area), ("span", aircraft.span, wing.span),
-                           ("chord", aircraft.chord, wing.root_chord)):
+        for name, a, w in (
+            ("area", aircraft.area, wing.area),
+            ("span", aircraft.span, wing.span),
+            ("chord", aircraft.chord, wing.root_chord),
+        ):
             if not math.isclose(a, w, rel_tol=1e-9):
                 raise ValueError(f"the aircraft's {name} {a:.6g} is not the wing's {w:.6g}")
         _checks.positive("speed", speed, " of m/s")
@@ -206,8 +230,9 @@ class CoupledVLMAero(SteppedAero):
         self.options = options or vlm.SolverOptions()
         self.speed = float(speed)
         self.moment_reference = float(wing.moment_reference)
-        self._state = vlm.UnsteadyVLM(wing, separation=self.separation, options=self.options,
-                                      reference_speed=self.speed, density=aircraft.density)
+        self._state = vlm.UnsteadyVLM(
+            wing, separation=self.separation, options=self.options, reference_speed=self.speed, density=aircraft.density
+        )
         self.dt = float(self._state.dt_nominal)
         self._setup()
 
@@ -229,5 +254,7 @@ class CoupledVLMAero(SteppedAero):
         self._last = None
 
     def __repr__(self):
-        return (f"CoupledVLMAero({self.wing.name!r}, separation={self.separation}, dt={self.dt:.4g} s, "
-                f"aircraft={self.aircraft.name!r})")
+        return (
+            f"CoupledVLMAero({self.wing.name!r}, separation={self.separation}, dt={self.dt:.4g} s, "
+            f"aircraft={self.aircraft.name!r})"
+        )

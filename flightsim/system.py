@@ -47,10 +47,13 @@ class FlightSystem:
 
     def __init__(self, rig: Rig, aero: AeroBlock):
         if not isinstance(rig, Rig) or isinstance(rig, Forced):
-            raise TypeError(f"rig must be a flightsim rig with states (FreeFlight, OneAxisRig), got {type(rig).__name__}")
+            raise TypeError(
+                f"rig must be a flightsim rig with states (FreeFlight, OneAxisRig), got {type(rig).__name__}"
+            )
         if not isinstance(aero, AeroBlock):
-            raise TypeError(f"aero must be a flightsim aero block (TableAero, CoupledVLMAero, NoAero), got "
-                            f"{type(aero).__name__}")
+            raise TypeError(
+                f"aero must be a flightsim aero block (TableAero, CoupledVLMAero, NoAero), got {type(aero).__name__}"
+            )
         if not aero.aircraft.same_as(rig.aircraft):
             raise ValueError("the rig and the aero block describe different aircraft")
         self.rig, self.aero = rig, aero
@@ -74,8 +77,9 @@ class FlightSystem:
             self._project = Numeric(ca.Function("project", [x], [rig.project_sym(x)]))
             events = rig.events_sym(x)
             self.event_names = tuple(events)
-            self._events = Numeric(ca.Function("events", [x], [ca.vertcat(*[e[0] for e in events.values()])
-                                                               if events else ca.DM.zeros(0)]))
+            self._events = Numeric(
+                ca.Function("events", [x], [ca.vertcat(*[e[0] for e in events.values()]) if events else ca.DM.zeros(0)])
+            )
             self._event_info = events
         else:
             if not isinstance(aero, SymbolicAero):  # pragma: no cover - guarded above
@@ -87,9 +91,22 @@ class FlightSystem:
             self.event_names = tuple(events)
             self._event_info = events
             ev = ca.vertcat(*[e[0] for e in events.values()]) if events else ca.DM.zeros(0)
-            self._outputs = ca.Function("outputs", [x, u], [v, w, out["force_b"], out["moment_b"], out["coefficients"],
-                                                            out["wing_coefficients"], out["airdata"], ev],
-                                        ["x", "u"], list(OUTPUTS))
+            self._outputs = ca.Function(
+                "outputs",
+                [x, u],
+                [
+                    v,
+                    w,
+                    out["force_b"],
+                    out["moment_b"],
+                    out["coefficients"],
+                    out["wing_coefficients"],
+                    out["airdata"],
+                    ev,
+                ],
+                ["x", "u"],
+                list(OUTPUTS),
+            )
             self._outputs_numeric = Numeric(self._outputs)
             self._outputs_block = Numeric(self._outputs.map(_BLOCK))
         self._rhs_numeric = Numeric(self._rhs)
@@ -151,7 +168,7 @@ class FlightSystem:
             us = np.zeros((_BLOCK, len(self.input_names)))
             xs[: stop - start], us[: stop - start] = states[start:stop], inputs[start:stop]
             if stop - start < _BLOCK:  # pad with a valid point so that the model never sees zeros
-                xs[stop - start:], us[stop - start:] = states[start], inputs[start]
+                xs[stop - start :], us[stop - start :] = states[start], inputs[start]
             out = self._outputs_block(xs, us)
             for k, o in zip(OUTPUTS, out):
                 o = o.reshape(_BLOCK, -1)
@@ -188,9 +205,13 @@ class FlightSystem:
             k2 = f(x + 0.5 * h * k1, u)
             k3 = f(x + 0.5 * h * k2, u)
             k4 = f(x + h * k3, u)
-            step = ca.Function("rk4_step", [x, u, h],
-                               [self.rig.project_sym(x + (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4))],
-                               ["x", "u", "h"], ["xf"])
+            step = ca.Function(
+                "rk4_step",
+                [x, u, h],
+                [self.rig.project_sym(x + (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4))],
+                ["x", "u", "h"],
+                ["xf"],
+            )
             X0 = ca.MX.sym("x0", x.shape[0])
             U = ca.MX.sym("u", u.shape[0], n)
             H = ca.MX.sym("h")
@@ -211,9 +232,15 @@ class FlightSystem:
 
         if self.coupled:
             raise TypeError("the coupled block's loads are history: it is not an ODE system")
-        return control.nlsys(self.rhs, None, states=list(self.state_names), inputs=list(self.input_names) or 0,
-                             outputs=list(self.state_names), name=name, **kwargs)
+        return control.nlsys(
+            self.rhs,
+            None,
+            states=list(self.state_names),
+            inputs=list(self.input_names) or 0,
+            outputs=list(self.state_names),
+            name=name,
+            **kwargs,
+        )
 
     def __repr__(self):
         return f"FlightSystem({self.rig!r}, {self.aero!r})"
-

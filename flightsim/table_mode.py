@@ -39,26 +39,40 @@ def _events(system, u_of_t, limits, speed0):
     aero = system.aero
     events, info = [], []
     for i, (name, (_, direction, message)) in enumerate(system._event_info.items()):
+
         def g(t, y, i=i):
             return float(cache(t, y)["events"][i])
+
         g.terminal, g.direction = True, direction
         events.append(g)
         info.append((name, lambda out, message=message: message))
 
     def table(t, y):
         return aero.range_margin(cache(t, y)["airdata"])
+
     table.terminal, table.direction = True, -1
     events.append(table)
-    info.append(("table range", lambda out: "left the table range: " + (aero.range_violation(out["airdata"]) or
-                                                                        aero.range_edge(out["airdata"]))))
+    info.append(
+        (
+            "table range",
+            lambda out: (
+                "left the table range: " + (aero.range_violation(out["airdata"]) or aero.range_edge(out["airdata"]))
+            ),
+        )
+    )
 
     def divergence(t, y):
         out = cache(t, y)
         return _divergence_margin(limits, out["omega_b"], float(np.linalg.norm(out["v_cg_b"])), speed0)
+
     divergence.terminal, divergence.direction = True, -1
     events.append(divergence)
-    info.append(("divergence", lambda out: _divergence_message(limits, out["omega_b"],
-                                                               float(np.linalg.norm(out["v_cg_b"])), speed0)))
+    info.append(
+        (
+            "divergence",
+            lambda out: _divergence_message(limits, out["omega_b"], float(np.linalg.norm(out["v_cg_b"])), speed0),
+        )
+    )
     return events, info
 
 
@@ -77,8 +91,17 @@ def _table_ivp(system, x0, T, u_of_t, options, limits, speed0):
         if t_eval[-1] < T * (1 - 1e-12):
             t_eval = np.append(t_eval, T)
     t0 = _time.perf_counter()
-    sol = solve_ivp(fun, (0.0, T), x0, method=options.solver, t_eval=t_eval, events=events, rtol=options.rtol,
-                    atol=options.atol, max_step=options.max_step)
+    sol = solve_ivp(
+        fun,
+        (0.0, T),
+        x0,
+        method=options.solver,
+        t_eval=t_eval,
+        events=events,
+        rtol=options.rtol,
+        atol=options.atol,
+        max_step=options.max_step,
+    )
     wall = _time.perf_counter() - t0
     times, states = sol.t, sol.y.T
     status, message, event = FINISHED, "reached the final time", None
@@ -103,10 +126,31 @@ def _table_ivp(system, x0, T, u_of_t, options, limits, speed0):
         status, event = FAILED, "divergence"
         message = f"non-finite state at t = {sol.t[k]:.6g} s (integration diverged)"
     outs = system.outputs_along(states, inputs)
-    info_d = {"method": "solve_ivp", "solver": options.solver, "nfev": nfev[0], "steps": int(sol.t.size),
-              "wall_s": wall}
-    return _trajectory(system, times, states, inputs, outs, status, message, event, "table", system.aircraft.chord,
-                       speed0, info_d, x0, system.state_names, system.state_units, system.input_names)
+    info_d = {
+        "method": "solve_ivp",
+        "solver": options.solver,
+        "nfev": nfev[0],
+        "steps": int(sol.t.size),
+        "wall_s": wall,
+    }
+    return _trajectory(
+        system,
+        times,
+        states,
+        inputs,
+        outs,
+        status,
+        message,
+        event,
+        "table",
+        system.aircraft.chord,
+        speed0,
+        info_d,
+        x0,
+        system.state_names,
+        system.state_units,
+        system.input_names,
+    )
 
 
 def _first_violation(system, outs, limits, speed0, prev_events):
@@ -196,7 +240,30 @@ def _table_rk4(system, x0, T, u_of_t, constant_u, options, limits, speed0, out0)
     states = np.vstack([p[1] for p in pieces])
     inputs = np.vstack([np.asarray(p[2]).reshape(len(p[0]), n_u) for p in pieces])
     outs = {key: np.vstack([p[3][key].reshape(p[1].shape[0], -1) for p in pieces]) for key in pieces[0][3]}
-    info_d = {"method": "rk4", "h": h, "steps": int(times.size - 1), "compiled": options.compiled,
-              "build_s": build_s, "integrate_s": integrate_s, "wall_s": _time.perf_counter() - t_start}
-    return _trajectory(system, times, states, inputs, outs, status, message, event, "table", system.aircraft.chord,
-                       speed0, info_d, x0, system.state_names, system.state_units, system.input_names)
+    info_d = {
+        "method": "rk4",
+        "h": h,
+        "steps": int(times.size - 1),
+        "compiled": options.compiled,
+        "build_s": build_s,
+        "integrate_s": integrate_s,
+        "wall_s": _time.perf_counter() - t_start,
+    }
+    return _trajectory(
+        system,
+        times,
+        states,
+        inputs,
+        outs,
+        status,
+        message,
+        event,
+        "table",
+        system.aircraft.chord,
+        speed0,
+        info_d,
+        x0,
+        system.state_names,
+        system.state_units,
+        system.input_names,
+    )

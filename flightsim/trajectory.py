@@ -140,10 +140,18 @@ class Trajectory:
         :attr:`message`."""
         import control
 
-        return control.TimeResponseData(self.time, self.states.T, states=self.states.T, inputs=self.inputs.T,
-                                        output_labels=list(self.state_names), state_labels=list(self.state_names),
-                                        input_labels=list(self.input_names), success=self.success,
-                                        message=self.message, sysname=self.mode)
+        return control.TimeResponseData(
+            self.time,
+            self.states.T,
+            states=self.states.T,
+            inputs=self.inputs.T,
+            output_labels=list(self.state_names),
+            state_labels=list(self.state_names),
+            input_labels=list(self.input_names),
+            success=self.success,
+            message=self.message,
+            sysname=self.mode,
+        )
 
     # ------------------------------------------------------------------ files
     def columns(self) -> list:
@@ -153,8 +161,12 @@ class Trajectory:
         cols += [(f"{n} [rad]", self.inputs[:, i]) for i, n in enumerate(self.input_names)]
         cols += [(f"{k} [{u}]", self.airdata[k]) for k, u in zip(AIRDATA, AIRDATA_UNITS)]
         cols += [("alpha [rad]", self.alpha), ("beta [rad]", self.beta)]
-        for name, a, unit in (("v_cg", self.v_cg_b, "m/s"), ("omega", self.omega_b, "rad/s"),
-                              ("force", self.force_b, "N"), ("moment", self.moment_b, "N m")):
+        for name, a, unit in (
+            ("v_cg", self.v_cg_b, "m/s"),
+            ("omega", self.omega_b, "rad/s"),
+            ("force", self.force_b, "N"),
+            ("moment", self.moment_b, "N m"),
+        ):
             cols += [(f"{name}_{axis}_b [{unit}]", a[:, i]) for i, axis in enumerate("xyz")]
         cols += [(f"{k} [1]", self.coefficients[k]) for k in COEFFICIENTS]
         cols += [(f"{k}_wing [1]", self.wing_coefficients[k]) for k in COEFFICIENTS]
@@ -175,10 +187,16 @@ class Trajectory:
         with open(path, "w", newline="") as fh:
             writer = csv.writer(fh)
             writer.writerow([h for h, _ in cols])
-            data = np.column_stack([np.asarray(v, dtype=float) for _, v in cols]) if len(self) else np.zeros((0, len(cols)))
+            data = (
+                np.column_stack([np.asarray(v, dtype=float) for _, v in cols])
+                if len(self)
+                else np.zeros((0, len(cols)))
+            )
             for row in data:
                 writer.writerow([repr(float(v)) for v in row])
 
     def __repr__(self):
-        return (f"Trajectory({self.mode}, {len(self)} samples, t = 0..{self.time[-1] if len(self) else 0:.4g} s, "
-                f"status {self.status}: {self.message})")
+        return (
+            f"Trajectory({self.mode}, {len(self)} samples, t = 0..{self.time[-1] if len(self) else 0:.4g} s, "
+            f"status {self.status}: {self.message})"
+        )

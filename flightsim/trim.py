@@ -140,16 +140,29 @@ def _fmt(name, value, unit):
 
 
 def _box_message(name, value, low, high):
-    return (f"{_fmt(name, value, 'rad')} is outside the tables' range {math.degrees(low):.6g}..{math.degrees(high):.6g}"
-            f" deg (TobakSchiffModel.bounds[{name!r}]): the tables have no data there")
+    return (
+        f"{_fmt(name, value, 'rad')} is outside the tables' range {math.degrees(low):.6g}..{math.degrees(high):.6g}"
+        f" deg (TobakSchiffModel.bounds[{name!r}]): the tables have no data there"
+    )
 
 
 def _fail(system, kind, x, u, message, rows, variables):
     xdot = system.rhs(0.0, x, u)
     air = system.outputs(x, u)["airdata"]
-    return TrimResult(kind, _readonly(x), _readonly(u), _readonly(xdot), float(np.max(np.abs(xdot[list(rows)]))),
-                      False, message, _readonly(air), MappingProxyType(dict(variables)),
-                      system.state_names, system.input_names, tuple(rows))
+    return TrimResult(
+        kind,
+        _readonly(x),
+        _readonly(u),
+        _readonly(xdot),
+        float(np.max(np.abs(xdot[list(rows)]))),
+        False,
+        message,
+        _readonly(air),
+        MappingProxyType(dict(variables)),
+        system.state_names,
+        system.input_names,
+        tuple(rows),
+    )
 
 
 def _solve(system, kind, z, names, units, x_of_z, u_of_z, lbz, ubz, z0, solve_rows, rows, tol, derived):
@@ -164,8 +177,16 @@ def _solve(system, kind, z, names, units, x_of_z, u_of_z, lbz, ubz, z0, solve_ro
     lbg = np.r_[np.zeros(n_eq), box["sigma"][0], box["psi"][0]]
     ubg = np.r_[np.zeros(n_eq), box["sigma"][1], box["psi"][1]]
     nlp = {"x": z, "f": ca.MX(0) if isinstance(z, ca.MX) else ca.SX(0), "g": g}
-    opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.tol": 1e-14,
-            "ipopt.constr_viol_tol": 1e-13, "ipopt.max_iter": 200, "ipopt.bound_relax_factor": 0.0, "error_on_fail": False}
+    opts = {
+        "ipopt.print_level": 0,
+        "print_time": False,
+        "ipopt.sb": "yes",
+        "ipopt.tol": 1e-14,
+        "ipopt.constr_viol_tol": 1e-13,
+        "ipopt.max_iter": 200,
+        "ipopt.bound_relax_factor": 0.0,
+        "error_on_fail": False,
+    }
     solver = ca.nlpsol("trim", "ipopt", nlp, opts)
     sol = solver(x0=z0, lbx=lbz, ubx=ubz, lbg=lbg, ubg=ubg)
     status = solver.stats().get("return_status", "unknown")
@@ -187,8 +208,9 @@ def _solve(system, kind, z, names, units, x_of_z, u_of_z, lbz, ubz, z0, solve_ro
         lo, hi = box[name]
         for side, b in (("lower", lo), ("upper", hi)):
             if abs(airs[i] - b) <= 1e-7 * max(1.0, abs(b)) and lo < hi:
-                active.append(f"{name} at the tables' {side} bound ({_fmt(name, b, 'rad')}, "
-                              f"TobakSchiffModel.bounds[{name!r}])")
+                active.append(
+                    f"{name} at the tables' {side} bound ({_fmt(name, b, 'rad')}, TobakSchiffModel.bounds[{name!r}])"
+                )
     outside = system.aero.range_violation(airs)
     converged = bool(solver.stats().get("success", False))
     # zero objective, square system: a point inside the box with the residual below tol is an
@@ -198,13 +220,18 @@ def _solve(system, kind, z, names, units, x_of_z, u_of_z, lbz, ubz, z0, solve_ro
     ok = (converged or accepted) and residual < tol and not outside
     unit_of = dict(zip(system.state_names, system.state_units))
     if ok:
-        msg = f"{kind} trim: equilibrium found by ipopt ({status}{', accepted: residual below tol' if accepted else ''})" \
-              f", residual {residual:.2e}"
+        msg = (
+            f"{kind} trim: equilibrium found by ipopt ({status}{', accepted: residual below tol' if accepted else ''})"
+            f", residual {residual:.2e}"
+        )
         if active:
             msg += "; active bounds: " + "; ".join(active)
     else:
-        bad = [f"d{system.state_names[i]}/dt = {xd[i]:.3e} {unit_of[system.state_names[i]]}/s"
-               for i in rows if abs(xd[i]) >= tol]
+        bad = [
+            f"d{system.state_names[i]}/dt = {xd[i]:.3e} {unit_of[system.state_names[i]]}/s"
+            for i in rows
+            if abs(xd[i]) >= tol
+        ]
         parts = [f"{kind} trim failed: no equilibrium found (ipopt: {status})"]
         if bad:
             parts.append("equations not met: " + ", ".join(bad))
@@ -215,8 +242,20 @@ def _solve(system, kind, z, names, units, x_of_z, u_of_z, lbz, ubz, z0, solve_ro
         if outside:
             parts.append(outside)
         msg = "; ".join(parts)
-    return TrimResult(kind, _readonly(xs), _readonly(us), _readonly(xd), residual, ok, msg, _readonly(airs),
-                      MappingProxyType(variables), system.state_names, system.input_names, tuple(rows))
+    return TrimResult(
+        kind,
+        _readonly(xs),
+        _readonly(us),
+        _readonly(xd),
+        residual,
+        ok,
+        msg,
+        _readonly(airs),
+        MappingProxyType(variables),
+        system.state_names,
+        system.input_names,
+        tuple(rows),
+    )
 
 
 def _inputs(system, inputs, free=None):
@@ -231,10 +270,17 @@ def _inputs(system, inputs, free=None):
     return np.array([_checks.real(f"input {k}", inputs.get(k, 0.0), what=" (rad)") for k in names])
 
 
-def trim_glide(system: FlightSystem, *, speed: float | None = None, sigma: float | None = None,
-               pitch_input: str = "delta_e", inputs: dict | None = None,
-               input_bounds: tuple = (-DEFAULT_INPUT_BOUND, DEFAULT_INPUT_BOUND),
-               altitude: float = 100.0, tol: float = DEFAULT_TOL) -> TrimResult:
+def trim_glide(
+    system: FlightSystem,
+    *,
+    speed: float | None = None,
+    sigma: float | None = None,
+    pitch_input: str = "delta_e",
+    inputs: dict | None = None,
+    input_bounds: tuple = (-DEFAULT_INPUT_BOUND, DEFAULT_INPUT_BOUND),
+    altitude: float = 100.0,
+    tol: float = DEFAULT_TOL,
+) -> TrimResult:
     """Steady, straight, wings-level glide in free flight.
 
     Parameters
@@ -324,12 +370,13 @@ def trim_glide(system: FlightSystem, *, speed: float | None = None, sigma: float
         names, units, bnds = ("sigma", "theta", pitch_input), ("rad", "rad", "rad"), (s_box, t_box, (lo_u, hi_u))
         z0 = [mid, 0.5 * mid, 0.0]
     lbz, ubz = [b[0] for b in bnds], [b[1] for b in bnds]
-    x = ca.vertcat(0, 0, -altitude, v * ca.cos(s), 0, v * ca.sin(s),
-                   ca.cos(theta / 2), 0, ca.sin(theta / 2), 0, 0, 0, 0)
+    x = ca.vertcat(
+        0, 0, -altitude, v * ca.cos(s), 0, v * ca.sin(s), ca.cos(theta / 2), 0, ca.sin(theta / 2), 0, 0, 0, 0
+    )
     u = ca.DM(u_fixed)
     if pitch_input is not None:
         k = names_in.index(pitch_input)
-        u = ca.vertcat(u[:k], z[2], u[k + 1:]) if len(names_in) > 1 else z[2]
+        u = ca.vertcat(u[:k], z[2], u[k + 1 :]) if len(names_in) > 1 else z[2]
     point = ca.Function("glide_point", [z], [s, theta])
 
     def derived(zs, xs, us):
@@ -339,8 +386,15 @@ def trim_glide(system: FlightSystem, *, speed: float | None = None, sigma: float
     if sigma is not None and not box["sigma"][0] <= sigma <= box["sigma"][1]:
         xu = ca.Function("glide_state", [z], [x, u])(z0)
         xf, uf = (np.asarray(v, dtype=float).reshape(-1) for v in xu)
-        return _fail(system, "glide", xf, uf, "glide trim refused: " + _box_message("sigma", sigma, *box["sigma"]),
-                     rows, {**dict(zip(names, z0)), "sigma": sigma})
+        return _fail(
+            system,
+            "glide",
+            xf,
+            uf,
+            "glide trim refused: " + _box_message("sigma", sigma, *box["sigma"]),
+            rows,
+            {**dict(zip(names, z0)), "sigma": sigma},
+        )
     result = _solve(system, "glide", z, names, units, x, u, lbz, ubz, z0, (3, 5, 11), rows, tol, derived)
     if not result.success and pitch_input is not None:
         note = _pitch_balance_note(system, float(result.airdata[0]), pitch_input, (lo_u, hi_u))
@@ -363,16 +417,19 @@ def _pitch_balance_note(system, sigma, pitch_input, bounds):
     if bounds[0] <= need <= bounds[1]:
         return None
     where, move = ("aft of", "forward") if ac.cg > x_cp else ("ahead of", "aft")
-    return (f"at sigma = {math.degrees(sigma):.4g} deg the centre of mass ({ac.cg:.3f} c) lies {where} the tables' "
-            f"centre of pressure ({x_cp:.3f} c), so {pitch_input} would need about {math.degrees(need):+.0f} deg "
-            f"(bounds {math.degrees(bounds[0]):+.0f} to {math.degrees(bounds[1]):+.0f} deg); move the centre of "
-            f"mass {move}, towards {x_cp:.2f} c (--cg, Aircraft.replace(cg=...)), or use tables on a finer lattice "
-            f"(a coarse lattice misplaces the separated centre of pressure of the AR 1 delta: near 0.52 c on 5 rows, "
-            f"0.60 c from the default 10 on; docs/method.md)")
+    return (
+        f"at sigma = {math.degrees(sigma):.4g} deg the centre of mass ({ac.cg:.3f} c) lies {where} the tables' "
+        f"centre of pressure ({x_cp:.3f} c), so {pitch_input} would need about {math.degrees(need):+.0f} deg "
+        f"(bounds {math.degrees(bounds[0]):+.0f} to {math.degrees(bounds[1]):+.0f} deg); move the centre of "
+        f"mass {move}, towards {x_cp:.2f} c (--cg, Aircraft.replace(cg=...)), or use tables on a finer lattice "
+        f"(a coarse lattice misplaces the separated centre of pressure of the AR 1 delta: near 0.52 c on 5 rows, "
+        f"0.60 c from the default 10 on; docs/method.md)"
+    )
 
 
-def trim_rig(system: FlightSystem, guess: float = 0.0, *, inputs: dict | None = None,
-             tol: float = DEFAULT_TOL) -> TrimResult:
+def trim_rig(
+    system: FlightSystem, guess: float = 0.0, *, inputs: dict | None = None, tol: float = DEFAULT_TOL
+) -> TrimResult:
     """Equilibrium of a one-axis rig (free-to-roll, free-to-pitch) at its sting angle.
 
     Parameters
@@ -419,15 +476,41 @@ def trim_rig(system: FlightSystem, guess: float = 0.0, *, inputs: dict | None = 
     else:
         lbz, ubz = [-math.pi / 2], [math.pi / 2]
     if rig.axis == "x" and not box["sigma"][0] <= rig.sigma0 <= box["sigma"][1]:
-        return _fail(system, "rig", np.array([guess, 0.0]), u_fixed,
-                     "rig trim refused: sting " + _box_message("sigma", rig.sigma0, *box["sigma"]), rows,
-                     {"angle": guess})
-    return _solve(system, "rig", z, (name,), ("rad",), x, ca.DM(u_fixed), lbz, ubz, [min(max(guess, lbz[0]), ubz[0])],
-                  (1,), rows, tol, lambda zs, xs, us: {"angle": float(zs[0])})
+        return _fail(
+            system,
+            "rig",
+            np.array([guess, 0.0]),
+            u_fixed,
+            "rig trim refused: sting " + _box_message("sigma", rig.sigma0, *box["sigma"]),
+            rows,
+            {"angle": guess},
+        )
+    return _solve(
+        system,
+        "rig",
+        z,
+        (name,),
+        ("rad",),
+        x,
+        ca.DM(u_fixed),
+        lbz,
+        ubz,
+        [min(max(guess, lbz[0]), ubz[0])],
+        (1,),
+        rows,
+        tol,
+        lambda zs, xs, us: {"angle": float(zs[0])},
+    )
 
 
-def rig_equilibria(system: FlightSystem, n_guesses: int = 9, *, inputs: dict | None = None,
-                   tol: float = DEFAULT_TOL, separation: float = 1e-6) -> tuple:
+def rig_equilibria(
+    system: FlightSystem,
+    n_guesses: int = 9,
+    *,
+    inputs: dict | None = None,
+    tol: float = DEFAULT_TOL,
+    separation: float = 1e-6,
+) -> tuple:
     """All the equilibria of a one-axis rig that :func:`trim_rig` finds from guesses spread over
     the rig angle's bounds (the tables' psi box for free-to-roll).
 

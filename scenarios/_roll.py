@@ -41,8 +41,16 @@ def _local_peaks(x: np.ndarray) -> np.ndarray:
     return np.nonzero((np.hstack([0.0, d]) > 0) & (np.hstack([d, 1.0]) <= 0))[0]
 
 
-def analyse_roll(time_s, phi_rad, *, last_fraction: float = 0.5, min_peaks: int = 4,
-                 tolerance: float = 0.05, floor_rad: float | None = None, event: str | None = None) -> dict:
+def analyse_roll(
+    time_s,
+    phi_rad,
+    *,
+    last_fraction: float = 0.5,
+    min_peaks: int = 4,
+    tolerance: float = 0.05,
+    floor_rad: float | None = None,
+    event: str | None = None,
+) -> dict:
     """Classify a roll history from the envelope of its last cycles; amplitude and frequency.
 
     Parameters
@@ -88,9 +96,16 @@ def analyse_roll(time_s, phi_rad, *, last_fraction: float = 0.5, min_peaks: int 
         floor_rad = max(1e-9, 1e-6 * float(a.max()))
     t_start = t[-1] - last_fraction * (t[-1] - t[0])
     last = t >= t_start
-    out = {"classification": None, "amplitude_deg": 0.0,
-           "final_amplitude_deg": float(np.degrees(a[last].max())), "max_roll_deg": float(np.degrees(a.max())),
-           "frequency_hz": None, "cycle_ratio": None, "peaks_used": 0, "window_s": [float(t_start), float(t[-1])]}
+    out = {
+        "classification": None,
+        "amplitude_deg": 0.0,
+        "final_amplitude_deg": float(np.degrees(a[last].max())),
+        "max_roll_deg": float(np.degrees(a.max())),
+        "frequency_hz": None,
+        "cycle_ratio": None,
+        "peaks_used": 0,
+        "window_s": [float(t_start), float(t[-1])],
+    }
     peaks = _local_peaks(a)
     peaks = peaks[a[peaks] > floor_rad]
     used = peaks[t[peaks] >= t_start]
@@ -111,7 +126,9 @@ def analyse_roll(time_s, phi_rad, *, last_fraction: float = 0.5, min_peaks: int 
         slope = np.polyfit(t[used], np.log(a[used]), 1)[0]  # envelope growth rate, 1/s
         out["cycle_ratio"] = float(np.exp(slope / out["frequency_hz"]))
         tail = used[-2:] if used.size >= 2 else used
-        out["amplitude_deg"] = float(np.degrees(a[tail].mean())) if out["final_amplitude_deg"] > math.degrees(floor_rad) else 0.0
+        out["amplitude_deg"] = (
+            float(np.degrees(a[tail].mean())) if out["final_amplitude_deg"] > math.degrees(floor_rad) else 0.0
+        )
     if event:
         out["classification"] = "departed"
     elif out["cycle_ratio"] is None or used.size < 3:

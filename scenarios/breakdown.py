@@ -42,20 +42,47 @@ COEFFS = ("CN", "Cm", "Cl")
 
 def _parser():
     p = argparse.ArgumentParser(prog="python -m scenarios.breakdown", description=__doc__.split("\n\n")[0])
-    p.add_argument("--out", type=Path, default=Path("breakdown-output"), help="output folder (default ./breakdown-output)")
-    p.add_argument("--cache-dir", type=Path, default=None,
-                   help="VLM run cache of the table build (default $HIALPHA_CACHE or ~/.cache/hialpha/runs)")
+    p.add_argument(
+        "--out", type=Path, default=Path("breakdown-output"), help="output folder (default ./breakdown-output)"
+    )
+    p.add_argument(
+        "--cache-dir",
+        type=Path,
+        default=None,
+        help="VLM run cache of the table build (default $HIALPHA_CACHE or ~/.cache/hialpha/runs)",
+    )
     p.add_argument("--no-cache", action="store_true", help="do not read or write the run cache")
-    p.add_argument("--rows", type=int, default=vlm.DEFAULT_ROWS, help=f"chordwise rows of the delta lattice (default {vlm.DEFAULT_ROWS})")
-    p.add_argument("--sigma-deg", type=float, nargs="+", default=[15.0, 20.0, 25.0, 30.0, 35.0],
-                   help="table grid in sigma, deg (must cover sigma0 +- the largest amplitude)")
-    p.add_argument("--psi-deg", type=float, nargs="+", default=[0.0, 5.0, 10.0],
-                   help="table grid in psi, deg (>= 0; covers -psi by parity)")
+    p.add_argument(
+        "--rows",
+        type=int,
+        default=vlm.DEFAULT_ROWS,
+        help=f"chordwise rows of the delta lattice (default {vlm.DEFAULT_ROWS})",
+    )
+    p.add_argument(
+        "--sigma-deg",
+        type=float,
+        nargs="+",
+        default=[15.0, 20.0, 25.0, 30.0, 35.0],
+        help="table grid in sigma, deg (must cover sigma0 +- the largest amplitude)",
+    )
+    p.add_argument(
+        "--psi-deg",
+        type=float,
+        nargs="+",
+        default=[0.0, 5.0, 10.0],
+        help="table grid in psi, deg (>= 0; covers -psi by parity)",
+    )
     p.add_argument("--sigma0-deg", type=float, default=25.0, help="mean sigma of the pitch oscillations, deg")
-    p.add_argument("--frequencies", type=float, nargs="+", default=[0.05, 0.1, 0.2, 0.4, 0.8],
-                   help="reduced frequencies k = omega b / 2U")
-    p.add_argument("--amplitudes-deg", type=float, nargs="+", default=[1.0, 3.0, 6.0, 9.0],
-                   help="pitch amplitudes, deg")
+    p.add_argument(
+        "--frequencies",
+        type=float,
+        nargs="+",
+        default=[0.05, 0.1, 0.2, 0.4, 0.8],
+        help="reduced frequencies k = omega b / 2U",
+    )
+    p.add_argument(
+        "--amplitudes-deg", type=float, nargs="+", default=[1.0, 3.0, 6.0, 9.0], help="pitch amplitudes, deg"
+    )
     p.add_argument("--coning", type=float, default=0.1, help="coning rate phi_dot b / 2U")
     p.add_argument("--cycles", type=float, default=1.5, help="cycles after the transient in each direct run")
     p.add_argument("--transient", type=float, default=5.0, help="chords excluded from the errors")
@@ -77,8 +104,15 @@ def cases(wing, sigma0, frequencies, amplitudes, coning, cycles, transient, min_
             period = 2.0 * np.pi / omega * speed / wing.root_chord  # chords
             travel = max(min_travel, transient + cycles * period)
             motion = vlm.CombinedMotion(sigma0, a, omega, 0.0, 0.0, 0.0, coning / b2u)
-            out.append(validation.ValidationCase(f"k{k:g}_a{np.degrees(a):g}", f"k = {k:g}, amplitude {np.degrees(a):g} deg",
-                                                 motion, travel, transient))
+            out.append(
+                validation.ValidationCase(
+                    f"k{k:g}_a{np.degrees(a):g}",
+                    f"k = {k:g}, amplitude {np.degrees(a):g} deg",
+                    motion,
+                    travel,
+                    transient,
+                )
+            )
     return out
 
 
@@ -101,14 +135,33 @@ def relative_errors(comparison, dynamic: bool = False) -> dict:
 def _figure(path, frequencies, amplitudes_deg, maps, threshold):
     fig, axes = figures.subplots(1, len(maps), figsize=(4.2 * len(maps), 3.6))
     for ax, (k, grid) in zip(np.atleast_1d(axes), maps.items()):
-        im = ax.pcolormesh(np.arange(len(frequencies) + 1), np.arange(len(amplitudes_deg) + 1), grid,
-                           cmap="viridis", vmin=0.0, vmax=max(1.0, float(np.nanmax(grid))))
+        im = ax.pcolormesh(
+            np.arange(len(frequencies) + 1),
+            np.arange(len(amplitudes_deg) + 1),
+            grid,
+            cmap="viridis",
+            vmin=0.0,
+            vmax=max(1.0, float(np.nanmax(grid))),
+        )
         for i in range(grid.shape[0]):
             for j in range(grid.shape[1]):
-                ax.text(j + 0.5, i + 0.5, f"{grid[i, j]:.2f}", ha="center", va="center", fontsize=7,
-                        color="white" if grid[i, j] < 0.5 else "black")
-        ax.contour(np.arange(len(frequencies)) + 0.5, np.arange(len(amplitudes_deg)) + 0.5, grid, levels=[threshold],
-                   colors="red", linewidths=1.0)
+                ax.text(
+                    j + 0.5,
+                    i + 0.5,
+                    f"{grid[i, j]:.2f}",
+                    ha="center",
+                    va="center",
+                    fontsize=7,
+                    color="white" if grid[i, j] < 0.5 else "black",
+                )
+        ax.contour(
+            np.arange(len(frequencies)) + 0.5,
+            np.arange(len(amplitudes_deg)) + 0.5,
+            grid,
+            levels=[threshold],
+            colors="red",
+            linewidths=1.0,
+        )
         ax.set_xticks(np.arange(len(frequencies)) + 0.5, [f"{f:g}" for f in frequencies])
         ax.set_yticks(np.arange(len(amplitudes_deg)) + 0.5, [f"{a:g}" for a in amplitudes_deg])
         ax.set_xlabel("reduced frequency k = omega b / 2U")
@@ -128,14 +181,32 @@ def run(args) -> dict:
     progress = not args.no_progress
     cache_dir = False if args.no_cache else (args.cache_dir or default_cache_dir())
     t0 = time.perf_counter()
-    tables = build_tables(wing, np.radians(args.sigma_deg), np.radians(args.psi_deg), motions=CharacteristicMotions(),
-                          options=options, separation=separation, cache_dir=cache_dir, progress=progress,
-                          workers=args.workers)
+    tables = build_tables(
+        wing,
+        np.radians(args.sigma_deg),
+        np.radians(args.psi_deg),
+        motions=CharacteristicMotions(),
+        options=options,
+        separation=separation,
+        cache_dir=cache_dir,
+        progress=progress,
+        workers=args.workers,
+    )
     model = TobakSchiffModel(tables)
     amplitudes = np.radians(args.amplitudes_deg)
-    family = cases(wing, np.radians(args.sigma0_deg), args.frequencies, amplitudes, args.coning, args.cycles,
-                   args.transient, args.min_travel)
-    comparisons = validation.compare_cases(model, wing, family, separation=separation, options=options, progress=progress)
+    family = cases(
+        wing,
+        np.radians(args.sigma0_deg),
+        args.frequencies,
+        amplitudes,
+        args.coning,
+        args.cycles,
+        args.transient,
+        args.min_travel,
+    )
+    comparisons = validation.compare_cases(
+        model, wing, family, separation=separation, options=options, progress=progress
+    )
     maps = {k: np.zeros((len(amplitudes), len(args.frequencies))) for k in COEFFS}
     dynamic_maps = {k: np.zeros_like(v) for k, v in maps.items()}
     points = []
@@ -145,9 +216,17 @@ def run(args) -> dict:
         for k in COEFFS:
             maps[k][i, j] = rel[k]
             dynamic_maps[k][i, j] = dyn[k]
-        points.append({"reduced_frequency": args.frequencies[j], "amplitude_deg": args.amplitudes_deg[i],
-                       "relative_rms": rel, "relative_rms_dynamic": dyn, "rms": {k: c.rms[k] for k in COEFFS},
-                       "travel": c.case.travel})
+        points.append(
+            {
+                "reduced_frequency": args.frequencies[j],
+                "amplitude_deg": args.amplitudes_deg[i],
+                "relative_rms": rel,
+                "relative_rms_dynamic": dyn,
+                "rms": {k: c.rms[k] for k in COEFFS},
+                "travel": c.case.travel,
+            }
+        )
+
     def first_over(grid):
         out = {}
         for i, a in enumerate(args.amplitudes_deg):
@@ -157,16 +236,30 @@ def run(args) -> dict:
 
     crossing = {k: first_over(maps[k]) for k in COEFFS}
     crossing_dynamic = {k: first_over(dynamic_maps[k]) for k in COEFFS}
-    _figure(args.out / "breakdown.png", args.frequencies, args.amplitudes_deg,
-            {"CN total": maps["CN"], "CN dynamic": dynamic_maps["CN"], "Cm dynamic": dynamic_maps["Cm"],
-             "Cl dynamic": dynamic_maps["Cl"]},
-            args.threshold)
+    _figure(
+        args.out / "breakdown.png",
+        args.frequencies,
+        args.amplitudes_deg,
+        {
+            "CN total": maps["CN"],
+            "CN dynamic": dynamic_maps["CN"],
+            "Cm dynamic": dynamic_maps["Cm"],
+            "Cl dynamic": dynamic_maps["Cl"],
+        },
+        args.threshold,
+    )
     summary = {
-        "sigma0_deg": args.sigma0_deg, "coning_rate": args.coning, "threshold": args.threshold,
-        "frequencies": list(args.frequencies), "amplitudes_deg": list(args.amplitudes_deg),
-        "first_frequency_over_threshold": crossing, "first_frequency_over_threshold_dynamic": crossing_dynamic,
+        "sigma0_deg": args.sigma0_deg,
+        "coning_rate": args.coning,
+        "threshold": args.threshold,
+        "frequencies": list(args.frequencies),
+        "amplitudes_deg": list(args.amplitudes_deg),
+        "first_frequency_over_threshold": crossing,
+        "first_frequency_over_threshold_dynamic": crossing_dynamic,
         "points": points,
-        "separation": separation, "wing": wing.describe(), "wall_time_s": time.perf_counter() - t0,
+        "separation": separation,
+        "wing": wing.describe(),
+        "wall_time_s": time.perf_counter() - t0,
     }
     write_summary(args.out / "breakdown.json", summary)
     return summary
@@ -174,12 +267,19 @@ def run(args) -> dict:
 
 def _report(summary, args):
     """Print what the run found (the command line's output)."""
-    print(f"done in {summary['wall_time_s']:.1f} s; first reduced frequency with relative error > {args.threshold}"
-          " (total / oscillating part only):")
+    print(
+        f"done in {summary['wall_time_s']:.1f} s; first reduced frequency with relative error > {args.threshold}"
+        " (total / oscillating part only):"
+    )
     for k, row in summary["first_frequency_over_threshold"].items():
         dyn = summary["first_frequency_over_threshold_dynamic"][k]
-        print(f"  {k}: " + ", ".join(f"{a} deg -> {v if v is not None else 'none'} / {dyn[a] if dyn[a] is not None else 'none'}"
-                                     for a, v in row.items()))
+        print(
+            f"  {k}: "
+            + ", ".join(
+                f"{a} deg -> {v if v is not None else 'none'} / {dyn[a] if dyn[a] is not None else 'none'}"
+                for a, v in row.items()
+            )
+        )
 
 
 def main(argv=None) -> int:

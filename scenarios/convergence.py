@@ -40,6 +40,7 @@ from . import figures
 from ._cli import scenario_main, write_summary
 from ._reference import EXPERIMENT, suction_analogy_cn
 
+
 def richardson(points) -> dict:
     """Extrapolations of CN to an infinitely fine lattice from runs ``points`` (dicts with
     ``rows`` and ``CN``, increasing rows).
@@ -70,30 +71,63 @@ def richardson(points) -> dict:
 
 def _parser():
     p = argparse.ArgumentParser(prog="python -m scenarios.convergence", description=__doc__.split("\n\n")[0])
-    p.add_argument("--out", type=Path, default=Path("convergence-output"), help="output folder (default ./convergence-output)")
-    p.add_argument("--rows", type=int, nargs="+", default=[5, 10, 20],
-                   help="chordwise rows of each lattice, increasing (the step and the core refine with them)")
+    p.add_argument(
+        "--out", type=Path, default=Path("convergence-output"), help="output folder (default ./convergence-output)"
+    )
+    p.add_argument(
+        "--rows",
+        type=int,
+        nargs="+",
+        default=[5, 10, 20],
+        help="chordwise rows of each lattice, increasing (the step and the core refine with them)",
+    )
     p.add_argument("--sigma-deg", type=float, nargs="+", default=[20.0, 25.0, 30.0], help="steady incidences, deg")
     p.add_argument("--travel", type=float, default=12.0, help="chords of travel of each run")
     p.add_argument("--window", type=float, default=4.0, help="chords at the end over which the loads are averaged")
     core = p.add_mutually_exclusive_group()
-    core.add_argument("--core", type=float, default=None,
-                      help="vortex core radius in units of U dt (default vlm.SolverOptions's), refined with the lattice")
-    core.add_argument("--core-radius", type=float, default=None,
-                      help="a fixed vortex core radius in root chords on every lattice, with U dt = the smaller of "
-                           "one row chord and twice the radius (at a fixed core the loads are converged in the step)")
-    p.add_argument("--shed-core", type=float, default=1.0, metavar="FRACTION",
-                   help="core of newly shed vorticity as a fraction of the core, in (0, 1]; it grows to the core over "
-                        "one chord (vlm.NumericalScheme.shed_core; default 1: one core)")
-    p.add_argument("--bound-core", type=float, default=None, metavar="FRACTION",
-                   help="core with which the wing's bound segments act on free nodes, a fraction of the core in "
-                        "[0, 1] (vlm.NumericalScheme.bound_core; default 1/sqrt(3), the sheet-equivalent core; 0: the "
-                        "singular law; 1: the free core)")
-    p.add_argument("--precision", choices=("double", "mixed"), default="double",
-                   help="arithmetic of the free vorticity's velocity sums (vlm.SolverOptions.precision; mixed: float32, "
-                        "about 2.5 times faster on refined lattices, loads to about 1e-5; default double)")
-    p.add_argument("--small-incidence-deg", type=float, default=0.5,
-                   help="incidence of the runs that measure the excess first order in the incidence (0: skip)")
+    core.add_argument(
+        "--core",
+        type=float,
+        default=None,
+        help="vortex core radius in units of U dt (default vlm.SolverOptions's), refined with the lattice",
+    )
+    core.add_argument(
+        "--core-radius",
+        type=float,
+        default=None,
+        help="a fixed vortex core radius in root chords on every lattice, with U dt = the smaller of "
+        "one row chord and twice the radius (at a fixed core the loads are converged in the step)",
+    )
+    p.add_argument(
+        "--shed-core",
+        type=float,
+        default=1.0,
+        metavar="FRACTION",
+        help="core of newly shed vorticity as a fraction of the core, in (0, 1]; it grows to the core over "
+        "one chord (vlm.NumericalScheme.shed_core; default 1: one core)",
+    )
+    p.add_argument(
+        "--bound-core",
+        type=float,
+        default=None,
+        metavar="FRACTION",
+        help="core with which the wing's bound segments act on free nodes, a fraction of the core in "
+        "[0, 1] (vlm.NumericalScheme.bound_core; default 1/sqrt(3), the sheet-equivalent core; 0: the "
+        "singular law; 1: the free core)",
+    )
+    p.add_argument(
+        "--precision",
+        choices=("double", "mixed"),
+        default="double",
+        help="arithmetic of the free vorticity's velocity sums (vlm.SolverOptions.precision; mixed: float32, "
+        "about 2.5 times faster on refined lattices, loads to about 1e-5; default double)",
+    )
+    p.add_argument(
+        "--small-incidence-deg",
+        type=float,
+        default=0.5,
+        help="incidence of the runs that measure the excess first order in the incidence (0: skip)",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     return p
 
@@ -126,22 +160,33 @@ def run(args) -> dict:
         wing, motion = vlm.delta_wing(rows=rows), vlm.Steady(np.radians(sigma_deg))
         options = _options(args, wing)
         core_radius = options.core * options.chords_per_step(wing)
-        entry.update(time_step=options.chords_per_step(wing), core_radius=core_radius, precision=options.precision,
-                     shed_core_radius=options.scheme.shed_core * core_radius,
-                     bound_core_radius=options.scheme.bound_core * core_radius)
+        entry.update(
+            time_step=options.chords_per_step(wing),
+            core_radius=core_radius,
+            precision=options.precision,
+            shed_core_radius=options.scheme.shed_core * core_radius,
+            bound_core_radius=options.scheme.bound_core * core_radius,
+        )
         try:
             r = vlm.simulate(wing, motion, travel=args.travel, options=options)
-            attached = vlm.simulate(wing, motion, separation=False, max_travel=args.travel, options=options).final()["CN"]
+            attached = vlm.simulate(wing, motion, separation=False, max_travel=args.travel, options=options).final()[
+                "CN"
+            ]
         except vlm.VLMDivergenceError as exc:
             entry.update(diverged=str(exc), wall_time_s=time.perf_counter() - t0)
             results.append(entry)
             continue
         last = r.travel >= r.travel[-1] - args.window
         cn, cm = r.coefficients["CN"][last], r.coefficients["Cm"][last]
-        entry.update(CN=float(cn.mean()), CN_std=float(cn.std()),
-                     Cm=float(cm.mean()), Cm_std=float(cm.std()),
-                     x_cp=float(0.5 - cm.mean() / cn.mean()), CN_attached=float(attached),
-                     wall_time_s=time.perf_counter() - t0)
+        entry.update(
+            CN=float(cn.mean()),
+            CN_std=float(cn.std()),
+            Cm=float(cm.mean()),
+            Cm_std=float(cm.std()),
+            x_cp=float(0.5 - cm.mean() / cn.mean()),
+            CN_attached=float(attached),
+            wall_time_s=time.perf_counter() - t0,
+        )
         if args.small_incidence_deg > 0:
             if rows not in first_order:
                 first_order[rows] = _first_order_excess(wing, args.small_incidence_deg, args.travel, options)
@@ -152,8 +197,10 @@ def run(args) -> dict:
     if bar is not None:
         bar.close()
     finest = _options(args, vlm.delta_wing(rows=args.rows[-1]))
-    extrapolated = {sigma_deg: richardson([p for p in results if p["sigma_deg"] == sigma_deg and "CN" in p])
-                    for sigma_deg in args.sigma_deg}
+    extrapolated = {
+        sigma_deg: richardson([p for p in results if p["sigma_deg"] == sigma_deg and "CN" in p])
+        for sigma_deg in args.sigma_deg
+    }
     summary = {
         "runs": results,
         "extrapolation": {f"{k:g}": v for k, v in extrapolated.items() if v},
@@ -171,16 +218,21 @@ def _first_order_excess(wing, alpha_deg, travel, options) -> float:
     """(CN separated - CN attached) / sin a at a small incidence a: the part of the separated
     excess that is first order in the incidence (vortex lift is second order)."""
     motion = vlm.Steady(np.radians(alpha_deg))
-    sep, att = (vlm.simulate(wing, motion, separation=s, max_travel=travel, options=options).final()["CN"]
-                for s in (True, False))
+    sep, att = (
+        vlm.simulate(wing, motion, separation=s, max_travel=travel, options=options).final()["CN"]
+        for s in (True, False)
+    )
     return float((sep - att) / np.sin(np.radians(alpha_deg)))
 
 
 def _options(args, wing) -> vlm.SolverOptions:
     """Solver settings of one lattice: the defaults, ``--core`` (in U dt), or a fixed ``--core-radius``;
     with ``--shed-core``, ``--bound-core`` and ``--precision``."""
-    cores = {"shed_core": args.shed_core, "precision": args.precision,
-             **({} if args.bound_core is None else {"bound_core": args.bound_core})}
+    cores = {
+        "shed_core": args.shed_core,
+        "precision": args.precision,
+        **({} if args.bound_core is None else {"bound_core": args.bound_core}),
+    }
     if args.core_radius is not None:
         step = min(wing.row_chord / wing.root_chord, 2.0 * args.core_radius)
         return vlm.SolverOptions().replace(time_step=step, core=args.core_radius / step, **cores)
@@ -213,15 +265,32 @@ def _figure(path, args, results, summary):
             continue
         x, y, e = zip(*pts)
         line = ax.errorbar(x, y, yerr=e, fmt="o-", capsize=3, label=f"VLM, sigma = {sigma_deg:g} deg").lines[0]
-        ax.plot([0.0], [suction_analogy_cn(np.radians(sigma_deg))], "s", mfc="none", color=line.get_color(),
-                label="suction analogy" if i == 0 else None)
+        ax.plot(
+            [0.0],
+            [suction_analogy_cn(np.radians(sigma_deg))],
+            "s",
+            mfc="none",
+            color=line.get_color(),
+            label="suction analogy" if i == 0 else None,
+        )
         ex = plotted_extrapolations(summary["extrapolation"].get(f"{sigma_deg:g}", {}))
         if "first_order_CN" in ex:
-            ax.plot([0.0], [ex["first_order_CN"]], "x", color=line.get_color(),
-                    label="extrapolated, order 1" if i == 0 else None)
+            ax.plot(
+                [0.0],
+                [ex["first_order_CN"]],
+                "x",
+                color=line.get_color(),
+                label="extrapolated, order 1" if i == 0 else None,
+            )
         if "observed_order_CN" in ex:
-            ax.plot([0.0], [ex["observed_order_CN"]], "+", ms=9, color=line.get_color(),
-                    label=f"extrapolated, observed order {ex['observed_order']:.2f}")
+            ax.plot(
+                [0.0],
+                [ex["observed_order_CN"]],
+                "+",
+                ms=9,
+                color=line.get_color(),
+                label=f"extrapolated, observed order {ex['observed_order']:.2f}",
+            )
     shown = [(a, cl) for a, cl in EXPERIMENT if any(abs(a - s) < 0.5 for s in args.sigma_deg)]
     for j, (a, cl) in enumerate(shown):
         ax.plot([0.0], [cl / np.cos(np.radians(a))], "k*", ms=9, label="experiment (Polhamus)" if j == 0 else None)
@@ -246,13 +315,17 @@ def _report(summary, args):
         if "diverged" in p:
             print(f"rows {p['rows']:3d} sigma {p['sigma_deg']:4.1f}: {p['diverged']}")
             continue
-        print(f"rows {p['rows']:3d} sigma {p['sigma_deg']:4.1f}: CN {p['CN']:.3f} +- {p['CN_std']:.3f} "
-              f"Cm {p['Cm']:+.3f}, "
-              f"x_cp {p['x_cp']:.3f}, attached CN {p['CN_attached']:.3f} ({p['wall_time_s']:.1f} s)")
+        print(
+            f"rows {p['rows']:3d} sigma {p['sigma_deg']:4.1f}: CN {p['CN']:.3f} +- {p['CN_std']:.3f} "
+            f"Cm {p['Cm']:+.3f}, "
+            f"x_cp {p['x_cp']:.3f}, attached CN {p['CN_attached']:.3f} ({p['wall_time_s']:.1f} s)"
+        )
         if "first_order_excess" in p:
             print(f"    small-incidence excess over attached flow {p['first_order_excess']:.3f} sin a (should vanish)")
     for k, v in summary["extrapolation"].items():
-        line = f"sigma {k} deg: CN extrapolated with order 1/2 {v['half_order_CN']:.3f}, order 1 {v['first_order_CN']:.3f}"
+        line = (
+            f"sigma {k} deg: CN extrapolated with order 1/2 {v['half_order_CN']:.3f}, order 1 {v['first_order_CN']:.3f}"
+        )
         if "observed_order" in v:
             line += f"; observed order {v['observed_order']:.2f} -> {v['observed_order_CN']:.3f}"
         print(line)

@@ -71,8 +71,16 @@ def comparison_figure(path, comparison):
         ax.axvspan(c.travel[0], c.case.transient, color="0.9", lw=0)
         ax.set_ylabel(k)
         ax.grid(alpha=0.3)
-        ax.text(0.99, 0.04, f"RMS {c.rms[k]:.3g}, max {c.max_abs[k]:.3g}", transform=ax.transAxes,
-                ha="right", va="bottom", fontsize=7, bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.8})
+        ax.text(
+            0.99,
+            0.04,
+            f"RMS {c.rms[k]:.3g}, max {c.max_abs[k]:.3g}",
+            transform=ax.transAxes,
+            ha="right",
+            va="bottom",
+            fontsize=7,
+            bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.8},
+        )
     axes[0].legend(fontsize=7, loc="upper right")
     axes[-1].set_xlabel("U t / c (shaded: start-up transient, excluded from the errors)")
     fig.suptitle(f"{c.case.name}: {c.case.title}", fontsize=9)

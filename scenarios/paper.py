@@ -37,6 +37,7 @@ from aero.tables import code_version
 from . import figures, report
 from ._cli import scenario_main, write_summary
 from ._reference import PAPER_PSI_DEG, PAPER_SIGMA_DEG
+
 #: The steady run whose leading-edge sheets the figures show: sigma (deg) and chords of travel.
 SHEET_SIGMA_DEG, SHEET_TRAVEL = 25.0, 8.0
 
@@ -44,26 +45,45 @@ SHEET_SIGMA_DEG, SHEET_TRAVEL = 25.0, 8.0
 def _parser():
     p = argparse.ArgumentParser(prog="python -m scenarios.paper", description=__doc__.split("\n\n")[0])
     p.add_argument("--out", type=Path, default=Path("paper-output"), help="output folder (default ./paper-output)")
-    p.add_argument("--cache-dir", type=Path, default=None, help="VLM run cache (default $HIALPHA_CACHE or ~/.cache/hialpha/runs)")
+    p.add_argument(
+        "--cache-dir", type=Path, default=None, help="VLM run cache (default $HIALPHA_CACHE or ~/.cache/hialpha/runs)"
+    )
     p.add_argument("--no-cache", action="store_true", help="do not read or write the run cache")
-    p.add_argument("--rows", type=int, default=vlm.DEFAULT_ROWS,
-                   help=f"chordwise rows of the delta lattice (default {vlm.DEFAULT_ROWS}; paper: {vlm.PAPER_ROWS}, 30 panels)")
+    p.add_argument(
+        "--rows",
+        type=int,
+        default=vlm.DEFAULT_ROWS,
+        help=f"chordwise rows of the delta lattice (default {vlm.DEFAULT_ROWS}; paper: {vlm.PAPER_ROWS}, 30 panels)",
+    )
     p.add_argument("--aspect-ratio", type=float, default=1.0, help="delta wing aspect ratio (paper: 1)")
     p.add_argument("--sigma-deg", type=float, nargs="+", default=list(PAPER_SIGMA_DEG), help="sigma grid, deg")
-    p.add_argument("--psi-deg", type=float, nargs="+", default=list(PAPER_PSI_DEG), help="psi grid, deg (>= 0 covers negative psi)")
+    p.add_argument(
+        "--psi-deg", type=float, nargs="+", default=list(PAPER_PSI_DEG), help="psi grid, deg (>= 0 covers negative psi)"
+    )
     p.add_argument("--travel", type=float, default=25.0, help="chords of travel of each complex motion")
     p.add_argument("--transient", type=float, default=5.0, help="chords excluded from the errors (impulsive start)")
     p.add_argument("--workers", type=int, default=None, help="processes for the VLM runs (default: all cores)")
     p.add_argument("--attached", action="store_true", help="attached flow (no leading-edge separation)")
-    p.add_argument("--shed-core", type=float, default=None, metavar="FRACTION",
-                   help="core of newly shed vorticity as a fraction of the core, in (0, 1] "
-                        "(vlm.NumericalScheme.shed_core; default 1: one core)")
-    p.add_argument("--precision", choices=("double", "mixed"), default="mixed",
-                   help="arithmetic of the free-vorticity sums (vlm.SolverOptions.precision; default mixed: float32 "
-                        "sums, about twice as fast, the validation's errors the same as with double to 4 digits; "
-                        "double: the library's default)")
+    p.add_argument(
+        "--shed-core",
+        type=float,
+        default=None,
+        metavar="FRACTION",
+        help="core of newly shed vorticity as a fraction of the core, in (0, 1] "
+        "(vlm.NumericalScheme.shed_core; default 1: one core)",
+    )
+    p.add_argument(
+        "--precision",
+        choices=("double", "mixed"),
+        default="mixed",
+        help="arithmetic of the free-vorticity sums (vlm.SolverOptions.precision; default mixed: float32 "
+        "sums, about twice as fast, the validation's errors the same as with double to 4 digits; "
+        "double: the library's default)",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
-    p.add_argument("--report", action="store_true", help="also write report.html: one self-contained page (scenarios.report)")
+    p.add_argument(
+        "--report", action="store_true", help="also write report.html: one self-contained page (scenarios.report)"
+    )
     return p
 
 
@@ -78,8 +98,14 @@ def unsettled_points(tables) -> list:
         if met is None:
             continue
         for i, j in zip(*np.nonzero(~np.asarray(met, dtype=bool))):
-            points.append({"motion": motion, "sigma_deg": float(np.degrees(tables.sigma[i])),
-                           "psi_deg": float(np.degrees(tables.psi[j])), "travel_chords": float(travel[i, j])})
+            points.append(
+                {
+                    "motion": motion,
+                    "sigma_deg": float(np.degrees(tables.sigma[i])),
+                    "psi_deg": float(np.degrees(tables.psi[j])),
+                    "travel_chords": float(travel[i, j]),
+                }
+            )
     return points
 
 
@@ -91,10 +117,10 @@ def _sheet_task(out, wing, options, sigma_deg=SHEET_SIGMA_DEG, travel=SHEET_TRAV
     separated = vlm.simulate(wing, motion, travel=travel, options=options, snapshots=[travel])
     attached = vlm.simulate(wing, motion, travel=travel, options=options, separation=False)
     title = f"steady, sigma = {sigma_deg:g} deg"
-    vlm_plotting.plot_crossflow(separated.snapshots[-1], wing, out / "sheet_crossflow.png",
-                                title=title)
-    vlm_plotting.plot_spanwise_loading({"separated": separated, "attached": attached}, out / "spanwise_loading.png",
-                                       title=title)
+    vlm_plotting.plot_crossflow(separated.snapshots[-1], wing, out / "sheet_crossflow.png", title=title)
+    vlm_plotting.plot_spanwise_loading(
+        {"separated": separated, "attached": attached}, out / "spanwise_loading.png", title=title
+    )
     return ["sheet_crossflow.png", "spanwise_loading.png"]
 
 
@@ -115,10 +141,15 @@ def _fourier_figure(out, tables, record):
     f = fourier_integrals(cn, theta)
     recon = f.mean + f.sine * np.sin(theta) + f.cosine * np.cos(theta)
     path = out / "fig05_fourier.png"
-    figures.fourier_figure(path, record.travel[last], cn, recon,
-                           f"Fourier reduction, pitch oscillation at sigma0 = {np.degrees(tables.sigma[i]):.0f}, "
-                           f"psi0 = {np.degrees(tables.psi[j]):.0f} deg, amplitude {np.degrees(plan['amplitude']):.1f} deg, "
-                           f"k = {plan['reduced_frequency']:.3f}")
+    figures.fourier_figure(
+        path,
+        record.travel[last],
+        cn,
+        recon,
+        f"Fourier reduction, pitch oscillation at sigma0 = {np.degrees(tables.sigma[i]):.0f}, "
+        f"psi0 = {np.degrees(tables.psi[j]):.0f} deg, amplitude {np.degrees(plan['amplitude']):.1f} deg, "
+        f"k = {plan['reduced_frequency']:.3f}",
+    )
     return path.name
 
 
@@ -142,15 +173,27 @@ def run(args) -> dict:
     def keep_fourier_run(event):
         if event.run.kind == "pitch" and tuple(event.run.index) == fourier_point:
             fourier["record"] = event.record
+
     cases = validation.paper_cases(wing, travel=args.travel, transient=args.transient)
     with default_executor(args.workers) as pool:
         t0 = time.perf_counter()
-        direct = [pool.submit(vlm.simulate, wing, c.motion, travel=c.travel, separation=separation, options=options)
-                  for c in cases]
+        direct = [
+            pool.submit(vlm.simulate, wing, c.motion, travel=c.travel, separation=separation, options=options)
+            for c in cases
+        ]
         sheets = pool.submit(_sheet_task, out, wing, options) if separation else None
-        tables = build_tables(wing, np.radians(args.sigma_deg), np.radians(args.psi_deg), pool, motions=motions,
-                              options=options, separation=separation, cache_dir=cache_dir, progress=progress,
-                              on_run=keep_fourier_run)
+        tables = build_tables(
+            wing,
+            np.radians(args.sigma_deg),
+            np.radians(args.psi_deg),
+            pool,
+            motions=motions,
+            options=options,
+            separation=separation,
+            cache_dir=cache_dir,
+            progress=progress,
+            on_run=keep_fourier_run,
+        )
         t_build = time.perf_counter() - t0
         results = validation.gather(direct, progress)
         t_total = time.perf_counter() - t0
@@ -161,9 +204,13 @@ def run(args) -> dict:
         terms = {f"{fig}_{k}_terms.png": k for k, fig in (("Cl", "fig06"), ("CN", "fig07"), ("Cm", "fig08"))}
         drawn = {name: pool.submit(figures.terms_figure, out / name, tables, k) for name, k in terms.items()}
         drawn["fig05_fourier.png"] = pool.submit(_fourier_figure, out, tables, fourier["record"])
-        drawn.update((f"{c.case.name}_histories.png", pool.submit(figures.comparison_figure,
-                                                                  out / f"{c.case.name}_histories.png", c))
-                     for c in comparisons)
+        drawn.update(
+            (
+                f"{c.case.name}_histories.png",
+                pool.submit(figures.comparison_figure, out / f"{c.case.name}_histories.png", c),
+            )
+            for c in comparisons
+        )
         for f in drawn.values():
             f.result()
         written = list(drawn)
@@ -192,8 +239,10 @@ def run(args) -> dict:
 def _report(summary, args):
     """Print what the run found (the command line's output)."""
     t = summary["wall_time_s"]
-    print(f"tables built in {t['tables']:.1f} s, all VLM runs (tables and direct) in {t['all_vlm_runs']:.1f} s; "
-          f"results in {args.out}/")
+    print(
+        f"tables built in {t['tables']:.1f} s, all VLM runs (tables and direct) in {t['all_vlm_runs']:.1f} s; "
+        f"results in {args.out}/"
+    )
     print(f"{'case':8s} " + " ".join(f"{'RMS ' + k:>10s}" for k in figures.PAPER_COEFFICIENTS))
     for c in summary["cases"]:
         print(f"{c['case']:8s} " + " ".join(f"{c['rms'][k]:10.4f}" for k in figures.PAPER_COEFFICIENTS))

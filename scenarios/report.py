@@ -33,7 +33,11 @@ from pathlib import Path
 
 #: The coefficients of the error tables, in column order (the paper's first).
 COEFFICIENT_ORDER = ("CN", "Cm", "Cl", "CX", "CY", "Cn")
-METRICS = (("rms", "RMS error"), ("max_abs", "maximum absolute error"), ("spread", "spread of the direct history (peak to peak)"))
+METRICS = (
+    ("rms", "RMS error"),
+    ("max_abs", "maximum absolute error"),
+    ("spread", "spread of the direct history (peak to peak)"),
+)
 _MIME = {".png": "image/png", ".svg": "image/svg+xml", ".jpg": "image/jpeg", ".jpeg": "image/jpeg"}
 
 _STYLE = """
@@ -50,8 +54,14 @@ def git_commit(folder=None) -> str | None:
     """The git commit (``git describe --always --dirty``) of the code, or None outside a checkout."""
     folder = folder or os.path.dirname(os.path.abspath(__file__))
     try:
-        r = subprocess.run(["git", "describe", "--always", "--dirty", "--abbrev=12"], check=False, cwd=folder,
-                           capture_output=True, text=True, timeout=10)
+        r = subprocess.run(
+            ["git", "describe", "--always", "--dirty", "--abbrev=12"],
+            check=False,
+            cwd=folder,
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
     except (OSError, subprocess.SubprocessError):
         return None
     return r.stdout.strip() or None if r.returncode == 0 else None
@@ -77,16 +87,24 @@ def _error_tables(cases) -> str:
     parts = ['<table><tr><th class="name">case</th><th class="name">motion</th><th>window [chords]</th></tr>']
     for c in cases:
         w = c.get("window_chords", ["", ""])
-        parts.append(f'<tr><td class="name">{_e(c["case"])}</td><td class="name">{_e(c.get("title", ""))}</td>'
-                     f"<td>{float(w[0]):.4g} to {float(w[1]):.4g}</td></tr>")
+        parts.append(
+            f'<tr><td class="name">{_e(c["case"])}</td><td class="name">{_e(c.get("title", ""))}</td>'
+            f"<td>{float(w[0]):.4g} to {float(w[1]):.4g}</td></tr>"
+        )
     parts.append("</table>")
     for key, title in METRICS:
-        parts.append(f'<h3 id="{key}">{_e(title)}</h3><table><tr><th class="name">case</th>'
-                     + "".join(f"<th>{_e(k)}</th>" for k in coefficients) + "</tr>")
+        parts.append(
+            f'<h3 id="{key}">{_e(title)}</h3><table><tr><th class="name">case</th>'
+            + "".join(f"<th>{_e(k)}</th>" for k in coefficients)
+            + "</tr>"
+        )
         for c in cases:
             values = c.get(key, {})
-            parts.append(f'<tr><td class="name">{_e(c["case"])}</td>'
-                         + "".join(_number_cell(values.get(k, "")) for k in coefficients) + "</tr>")
+            parts.append(
+                f'<tr><td class="name">{_e(c["case"])}</td>'
+                + "".join(_number_cell(values.get(k, "")) for k in coefficients)
+                + "</tr>"
+            )
         parts.append("</table>")
     return "\n".join(parts)
 
@@ -99,10 +117,16 @@ def _value_html(v) -> str:
 
 def _settings(summary) -> str:
     keys = ("grid_deg", "separation", "wing", "solver_options", "characteristic_motions", "wall_time_s", "tables_file")
-    rows = [f'<tr><th class="name">{_e(k)}</th><td class="name">{_value_html(summary[k])}</td></tr>'
-            for k in keys if k in summary]
-    rows += [f'<tr><th class="name">{_e(k)}</th><td class="name">{_value_html(v)}</td></tr>'
-             for k, v in summary.items() if k not in keys + ("cases", "figures", "code_version", "unsettled")]
+    rows = [
+        f'<tr><th class="name">{_e(k)}</th><td class="name">{_value_html(summary[k])}</td></tr>'
+        for k in keys
+        if k in summary
+    ]
+    rows += [
+        f'<tr><th class="name">{_e(k)}</th><td class="name">{_value_html(v)}</td></tr>'
+        for k, v in summary.items()
+        if k not in keys + ("cases", "figures", "code_version", "unsettled")
+    ]
     return "<table>" + "\n".join(rows) + "</table>"
 
 
@@ -111,11 +135,16 @@ def _unsettled(points) -> str:
         return "<p>Not recorded in this summary.</p>"
     if not points:
         return "<p>None: every steady and coning run of the tables passed the steady-state test.</p>"
-    rows = "".join(f"<tr><td>{_e(p['motion'])}</td><td>{p['sigma_deg']:g}</td><td>{p['psi_deg']:g}</td>"
-                   f"<td>{p['travel_chords']:g}</td></tr>" for p in points)
-    return ("<p>These runs stopped at their longest travel without passing the steady-state test; their "
-            "terms use the mean of the last chords.</p><table><tr><th>motion</th><th>sigma, deg</th>"
-            f"<th>psi, deg</th><th>travel, chords</th></tr>{rows}</table>")
+    rows = "".join(
+        f"<tr><td>{_e(p['motion'])}</td><td>{p['sigma_deg']:g}</td><td>{p['psi_deg']:g}</td>"
+        f"<td>{p['travel_chords']:g}</td></tr>"
+        for p in points
+    )
+    return (
+        "<p>These runs stopped at their longest travel without passing the steady-state test; their "
+        "terms use the mean of the last chords.</p><table><tr><th>motion</th><th>sigma, deg</th>"
+        f"<th>psi, deg</th><th>travel, chords</th></tr>{rows}</table>"
+    )
 
 
 def _figure(folder: Path, name: str) -> str:
@@ -124,8 +153,10 @@ def _figure(folder: Path, name: str) -> str:
     if mime is None:
         raise ValueError(f"figure {name!r}: cannot embed a {path.suffix!r} file (known: {sorted(_MIME)})")
     data = base64.b64encode(path.read_bytes()).decode("ascii")
-    return (f'<figure id="{_e(name)}"><img alt="{_e(name)}" src="data:{mime};base64,{data}">'
-            f"<figcaption>{_e(name)}</figcaption></figure>")
+    return (
+        f'<figure id="{_e(name)}"><img alt="{_e(name)}" src="data:{mime};base64,{data}">'
+        f"<figcaption>{_e(name)}</figcaption></figure>"
+    )
 
 
 def render(summary: dict, folder) -> str:
@@ -143,22 +174,32 @@ def render(summary: dict, folder) -> str:
     version = f"hialpha {summary.get('code_version', 'unknown')}" + (f", git {commit}" if commit else "")
     grid = summary.get("grid_deg", {})
     body = [
-        "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8">',
         "<title>hialpha: validation of the Tobak-Schiff model against the VLM</title>",
         f"<style>{_STYLE}</style></head><body>",
         "<h1>Validation of the Tobak&ndash;Schiff model (Eq. 1) against the unsteady VLM</h1>",
-        (f'<p>Code version: <b id="code-version">{_e(version)}</b>. Written {_e(stamp)}. '
-        f"Grid: sigma {_e(grid.get('sigma', '?'))} deg x psi {_e(grid.get('psi', '?'))} deg, "
-        f"{'separated' if summary.get('separation') else 'attached'} flow.</p>"),
-        ("<p>Errors are model minus direct VLM history, over the window after the start-up transient; "
-        "coefficients as in docs/conventions.md section 5 (moments about the moment reference point). "
-        "Exact values are in each cell's <code>data-value</code> and in summary.json.</p>"),
-        ('<p>Contents: <a href="#errors">errors</a>, <a href="#unsettled">unsettled points</a>, '
-        '<a href="#settings">settings</a>, '
-        '<a href="#figures">figures</a>.</p>'),
-        '<h2 id="errors">Errors per case and coefficient</h2>', _error_tables(summary.get("cases", [])),
-        '<h2 id="unsettled">Table points that did not settle</h2>', _unsettled(summary.get("unsettled")),
-        '<h2 id="settings">Settings</h2>', _settings(summary),
+        (
+            f'<p>Code version: <b id="code-version">{_e(version)}</b>. Written {_e(stamp)}. '
+            f"Grid: sigma {_e(grid.get('sigma', '?'))} deg x psi {_e(grid.get('psi', '?'))} deg, "
+            f"{'separated' if summary.get('separation') else 'attached'} flow.</p>"
+        ),
+        (
+            "<p>Errors are model minus direct VLM history, over the window after the start-up transient; "
+            "coefficients as in docs/conventions.md section 5 (moments about the moment reference point). "
+            "Exact values are in each cell's <code>data-value</code> and in summary.json.</p>"
+        ),
+        (
+            '<p>Contents: <a href="#errors">errors</a>, <a href="#unsettled">unsettled points</a>, '
+            '<a href="#settings">settings</a>, '
+            '<a href="#figures">figures</a>.</p>'
+        ),
+        '<h2 id="errors">Errors per case and coefficient</h2>',
+        _error_tables(summary.get("cases", [])),
+        '<h2 id="unsettled">Table points that did not settle</h2>',
+        _unsettled(summary.get("unsettled")),
+        '<h2 id="settings">Settings</h2>',
+        _settings(summary),
         '<h2 id="figures">Figures</h2>',
         *(_figure(folder, f) for f in figures),
         "</body></html>",

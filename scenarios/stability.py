@@ -58,14 +58,25 @@ from ._roll import add_table_arguments, analyse_roll
 #: Default table grid, deg: the trim range 15..35 deg (5 x 3 points).
 TABLE_SIGMA_DEG = (15.0, 20.0, 25.0, 30.0, 35.0)
 #: CSV columns, ``(key, header)``.
-CSV_COLUMNS = (("config", "config"), ("sigma_deg", "sigma [deg]"), ("equilibrium", "equilibrium"),
-               ("phi_r_deg", "phi_r [deg]"), ("speed_m_s", "speed [m/s]"), ("gamma_deg", "gamma [deg]"),
-               ("delta_e_deg", "delta_e [deg]"), ("name", "mode"), ("eigenvalue_real_1_s", "eigenvalue real [1/s]"),
-               ("eigenvalue_imag_1_s", "eigenvalue imag [1/s]"), ("damping_ratio", "damping ratio [-]"),
-               ("natural_frequency_rad_s", "natural frequency [rad/s]"), ("period_s", "period [s]"),
-               ("time_to_half_s", "time to half [s]"), ("time_to_double_s", "time to double [s]"),
-               ("nonlinear_growth_rate_1_s", "nonlinear growth rate [1/s]"),
-               ("nonlinear_frequency_rad_s", "nonlinear frequency [rad/s]"))
+CSV_COLUMNS = (
+    ("config", "config"),
+    ("sigma_deg", "sigma [deg]"),
+    ("equilibrium", "equilibrium"),
+    ("phi_r_deg", "phi_r [deg]"),
+    ("speed_m_s", "speed [m/s]"),
+    ("gamma_deg", "gamma [deg]"),
+    ("delta_e_deg", "delta_e [deg]"),
+    ("name", "mode"),
+    ("eigenvalue_real_1_s", "eigenvalue real [1/s]"),
+    ("eigenvalue_imag_1_s", "eigenvalue imag [1/s]"),
+    ("damping_ratio", "damping ratio [-]"),
+    ("natural_frequency_rad_s", "natural frequency [rad/s]"),
+    ("period_s", "period [s]"),
+    ("time_to_half_s", "time to half [s]"),
+    ("time_to_double_s", "time to double [s]"),
+    ("nonlinear_growth_rate_1_s", "nonlinear growth rate [1/s]"),
+    ("nonlinear_frequency_rad_s", "nonlinear frequency [rad/s]"),
+)
 CONFIGS = ("glide", "rig")
 #: Nonlinear check of a rig oscillation: release off the equilibrium (deg) and run length
 #: (periods of the linear mode).  0.5 deg keeps the cubic terms of Cl(psi) below ~1e-3 of the
@@ -80,19 +91,38 @@ ONSET_STEPS_PER_PERIOD = 100
 def _parser():
     p = argparse.ArgumentParser(prog="python -m scenarios.stability", description=__doc__.split("\n\n")[0])
     p.add_argument("--out", type=Path, default=Path("stability-output"), help="output folder")
-    p.add_argument("--aircraft", type=Path, default=None, help="aircraft TOML file (default flightsim.default_aircraft())")
-    p.add_argument("--cg", type=float, default=None,
-                   help="centre of mass, x / c aft of the apex (default: the aircraft's, 0.57 c for the default "
-                        "aircraft, ahead of the separated neutral point on the default lattice)")
-    p.add_argument("--sigma-deg", type=float, nargs="+", default=None,
-                   help="trim points, deg (default every 1 deg over the tables' sigma range)")
+    p.add_argument(
+        "--aircraft", type=Path, default=None, help="aircraft TOML file (default flightsim.default_aircraft())"
+    )
+    p.add_argument(
+        "--cg",
+        type=float,
+        default=None,
+        help="centre of mass, x / c aft of the apex (default: the aircraft's, 0.57 c for the default "
+        "aircraft, ahead of the separated neutral point on the default lattice)",
+    )
+    p.add_argument(
+        "--sigma-deg",
+        type=float,
+        nargs="+",
+        default=None,
+        help="trim points, deg (default every 1 deg over the tables' sigma range)",
+    )
     p.add_argument("--speed", type=float, default=15.0, help="tunnel speed of the free-to-roll rig, m/s")
     p.add_argument("--psi0-deg", type=float, default=0.0, help="aerodynamic roll angle of the rig's sting, deg")
     p.add_argument("--rig-guesses", type=int, default=9, help="guesses of the rig's roll equilibria (rig_equilibria)")
-    p.add_argument("--onset-release-deg", type=float, default=ONSET_RELEASE_DEG,
-                   help="nonlinear check: release off each rig equilibrium, deg")
-    p.add_argument("--onset-periods", type=float, default=ONSET_PERIODS,
-                   help="nonlinear check: run length, periods of the linear roll oscillation")
+    p.add_argument(
+        "--onset-release-deg",
+        type=float,
+        default=ONSET_RELEASE_DEG,
+        help="nonlinear check: release off each rig equilibrium, deg",
+    )
+    p.add_argument(
+        "--onset-periods",
+        type=float,
+        default=ONSET_PERIODS,
+        help="nonlinear check: run length, periods of the linear roll oscillation",
+    )
     p.add_argument("--no-onset-check", action="store_true", help="skip the nonlinear check of the rig oscillations")
     p.add_argument("--tables", type=Path, default=None, help="tables file (aero.Tables.save) instead of building them")
     add_table_arguments(p)
@@ -125,9 +155,16 @@ def default_sigma_deg(tables) -> list:
 
 def _point(config, sigma_deg, equilibrium, trim, lin) -> dict:
     variables = trim_variables_record(trim)
-    rec = {"config": config, "sigma_deg": float(sigma_deg), "equilibrium": equilibrium, "success": bool(trim.success),
-           "message": trim.message, "residual": float(trim.residual), "variables": variables,
-           "psi_deg": math.degrees(float(trim.airdata[1]))}
+    rec = {
+        "config": config,
+        "sigma_deg": float(sigma_deg),
+        "equilibrium": equilibrium,
+        "success": bool(trim.success),
+        "message": trim.message,
+        "residual": float(trim.residual),
+        "variables": variables,
+        "psi_deg": math.degrees(float(trim.airdata[1])),
+    }
     if lin is not None:
         rec["modes"] = [mode_record(m) for m in lin.modes if is_flight_mode(m)]
         rec["stable"] = bool(lin.stable)
@@ -160,10 +197,14 @@ def nonlinear_growth_rate(system, trim, mode, *, release_deg=ONSET_RELEASE_DEG, 
     # down to 1e-12 rad (round-off of the angle near the equilibrium is ~1e-16 rad)
     a = analyse_roll(run.time, run.states[:, 0] - trim.state[0], last_fraction=1.0, floor_rad=1e-12, event=run.event)
     ratio, freq = a["cycle_ratio"], a["frequency_hz"]
-    return {"growth_rate_1_s": None if ratio is None else math.log(ratio) * freq,
-            "frequency_rad_s": None if freq is None else 2 * math.pi * freq,
-            "classification": a["classification"], "event": run.event, "release_deg": float(release_deg),
-            "duration_s": float(run.time[-1])}
+    return {
+        "growth_rate_1_s": None if ratio is None else math.log(ratio) * freq,
+        "frequency_rad_s": None if freq is None else 2 * math.pi * freq,
+        "classification": a["classification"],
+        "event": run.event,
+        "release_deg": float(release_deg),
+        "duration_s": float(run.time[-1]),
+    }
 
 
 def _check_oscillation(rec, system, trim, lin, onset):
@@ -200,8 +241,10 @@ def onset_sigma_deg(sigma_deg, growth) -> list:
 def wings_level_onset(points) -> dict:
     """Linear and nonlinear growth rates of the wings-level (psi = 0) rig oscillation against
     sigma, and the sigmas where each changes sign (:func:`onset_sigma_deg`)."""
-    level = sorted((p for p in points if p["config"] == "rig" and p["success"] and abs(p["psi_deg"]) < 1e-6),
-                   key=lambda p: p["sigma_deg"])
+    level = sorted(
+        (p for p in points if p["config"] == "rig" and p["success"] and abs(p["psi_deg"]) < 1e-6),
+        key=lambda p: p["sigma_deg"],
+    )
     sig, lin, nonlin = [], [], []
     for p in level:
         osc = [m for m in p["modes"] if m["name"].endswith("oscillation")]
@@ -210,13 +253,26 @@ def wings_level_onset(points) -> dict:
         sig.append(p["sigma_deg"])
         lin.append(osc[0]["eigenvalue_real_1_s"])
         nonlin.append(osc[0].get("nonlinear_growth_rate_1_s"))
-    return {"sigma_deg": sig, "linear_growth_rate_1_s": lin, "nonlinear_growth_rate_1_s": nonlin,
-            "linear_onset_sigma_deg": onset_sigma_deg(sig, lin),
-            "nonlinear_onset_sigma_deg": onset_sigma_deg(sig, nonlin)}
+    return {
+        "sigma_deg": sig,
+        "linear_growth_rate_1_s": lin,
+        "nonlinear_growth_rate_1_s": nonlin,
+        "linear_onset_sigma_deg": onset_sigma_deg(sig, lin),
+        "nonlinear_onset_sigma_deg": onset_sigma_deg(sig, nonlin),
+    }
 
 
-def trim_points(aircraft, tables, sigma_deg, *, speed=15.0, psi0_deg=0.0, rig_guesses=9,
-                onset=(ONSET_RELEASE_DEG, ONSET_PERIODS), progress=False):
+def trim_points(
+    aircraft,
+    tables,
+    sigma_deg,
+    *,
+    speed=15.0,
+    psi0_deg=0.0,
+    rig_guesses=9,
+    onset=(ONSET_RELEASE_DEG, ONSET_PERIODS),
+    progress=False,
+):
     """Trim and linearise both configurations at each sigma.
 
     ``onset``: (release, deg; periods) of the nonlinear check of each rig oscillation
@@ -268,9 +324,15 @@ def mode_rows(points) -> list:
         if not p["success"]:
             continue
         v = p["variables"]
-        base = {"config": p["config"], "sigma_deg": p["sigma_deg"], "equilibrium": p["equilibrium"],
-                "phi_r_deg": v.get("phi_r_deg"), "speed_m_s": v.get("speed_m_s"), "gamma_deg": v.get("gamma_deg"),
-                "delta_e_deg": v.get("delta_e_deg")}
+        base = {
+            "config": p["config"],
+            "sigma_deg": p["sigma_deg"],
+            "equilibrium": p["equilibrium"],
+            "phi_r_deg": v.get("phi_r_deg"),
+            "speed_m_s": v.get("speed_m_s"),
+            "gamma_deg": v.get("gamma_deg"),
+            "delta_e_deg": v.get("delta_e_deg"),
+        }
         for m in p["modes"]:
             rows.append({**base, **m})
     return rows
@@ -282,8 +344,12 @@ def write_csv(path, rows) -> None:
         w = csv.writer(fh)
         w.writerow([h for _, h in CSV_COLUMNS])
         for r in rows:
-            w.writerow(["" if r.get(k) is None else (f"{r[k]:.10g}" if isinstance(r[k], float) else r[k])
-                        for k, _ in CSV_COLUMNS])
+            w.writerow(
+                [
+                    "" if r.get(k) is None else (f"{r[k]:.10g}" if isinstance(r[k], float) else r[k])
+                    for k, _ in CSV_COLUMNS
+                ]
+            )
 
 
 def _family(name: str) -> str:
@@ -318,10 +384,18 @@ def _figures(out, rows, sigma_range):
                 im = np.array([r["eigenvalue_imag_1_s"] for r in pts])
                 sg = np.array([r["sigma_deg"] for r in pts])
                 for sign in (1, -1) if np.any(im > 0) else (1,):
-                    ax.plot(re, sign * im, "-", color=colours[f], lw=1.2,
-                            label=f if (k == 0 and sign == 1) else None)
-                    ax.scatter(re, sign * im, c=sg, cmap=cmap, norm=norm, s=18, edgecolors=[colours[f]],
-                               linewidths=0.8, zorder=3)
+                    ax.plot(re, sign * im, "-", color=colours[f], lw=1.2, label=f if (k == 0 and sign == 1) else None)
+                    ax.scatter(
+                        re,
+                        sign * im,
+                        c=sg,
+                        cmap=cmap,
+                        norm=norm,
+                        s=18,
+                        edgecolors=[colours[f]],
+                        linewidths=0.8,
+                        zorder=3,
+                    )
         ax.axvline(0.0, color="0.6", lw=0.6)
         ax.axhline(0.0, color="0.8", lw=0.5)
         ax.set_xlabel("Re lambda, 1/s")
@@ -337,14 +411,23 @@ def _figures(out, rows, sigma_range):
     fig, axes = figures.subplots(2, 2, figsize=(11.0, 7.0), sharex=True, squeeze=False)
     for j, config in enumerate(CONFIGS):
         sub = [r for r in rows if r["config"] == config]
-        for i, (key, label) in enumerate((("damping_ratio", "damping ratio zeta"),
-                                          ("natural_frequency_rad_s", "natural frequency omega_n, rad/s"))):
+        for i, (key, label) in enumerate(
+            (("damping_ratio", "damping ratio zeta"), ("natural_frequency_rad_s", "natural frequency omega_n, rad/s"))
+        ):
             ax = axes[i, j]
             names = sorted({r["name"] for r in sub})
             for name in names:
                 pts = sorted((r for r in sub if r["name"] == name and r[key] is not None), key=lambda r: r["sigma_deg"])
-                ax.plot([r["sigma_deg"] for r in pts], [r[key] for r in pts], "o" if "real root" in name else "o-",
-                        ms=3, lw=1.0, color=colours[_family(name)], label=name, fillstyle="none" if "real" in name else "full")
+                ax.plot(
+                    [r["sigma_deg"] for r in pts],
+                    [r[key] for r in pts],
+                    "o" if "real root" in name else "o-",
+                    ms=3,
+                    lw=1.0,
+                    color=colours[_family(name)],
+                    label=name,
+                    fillstyle="none" if "real" in name else "full",
+                )
             ax.axhline(0.0, color="0.7", lw=0.5)
             ax.set_ylabel(label)
             if i == 0:
@@ -399,8 +482,16 @@ def run(args) -> dict:
     args.out.mkdir(parents=True, exist_ok=True)
     t1 = time.perf_counter()
     onset = None if args.no_onset_check else (args.onset_release_deg, args.onset_periods)
-    points = trim_points(aircraft, tables, sigma_deg, speed=args.speed, psi0_deg=args.psi0_deg,
-                         rig_guesses=args.rig_guesses, onset=onset, progress=progress)
+    points = trim_points(
+        aircraft,
+        tables,
+        sigma_deg,
+        speed=args.speed,
+        psi0_deg=args.psi0_deg,
+        rig_guesses=args.rig_guesses,
+        onset=onset,
+        progress=progress,
+    )
     t_trim = time.perf_counter() - t1
     rows = mode_rows(points)
     write_csv(args.out / "stability.csv", rows)
@@ -408,26 +499,40 @@ def run(args) -> dict:
     _figures(args.out, rows, (min(ok), max(ok) if max(ok) > min(ok) else min(ok) + 1.0))
     level = wings_level_onset(points)
     _onset_figure(args.out / "stability_onset.png", level)
-    failures = [{"config": p["config"], "sigma_deg": p["sigma_deg"], "message": p["message"]}
-                for p in points if not p["success"]]
+    failures = [
+        {"config": p["config"], "sigma_deg": p["sigma_deg"], "message": p["message"]}
+        for p in points
+        if not p["success"]
+    ]
     summary = {
-        "settings": {"aircraft": aircraft.name, "aircraft_file": None if args.aircraft is None else str(args.aircraft),
-                     "cg_x_over_c": aircraft.cg,
-                     "sigma_deg": sigma_deg, "rig_speed_m_s": args.speed, "rig_psi0_deg": args.psi0_deg,
-                     "rig_guesses": args.rig_guesses,
-                     "onset_check": None if onset is None else {"release_deg": onset[0], "periods": onset[1],
-                                                                "steps_per_period": ONSET_STEPS_PER_PERIOD},
-                     "tables_file": None if args.tables is None else str(args.tables),
-                     "separation": tables.settings.get("separation", not args.attached) if args.tables else not args.attached,
-                     "wing": None if wing is None else wing.describe(),
-                     "table_grid_deg": {"sigma": np.degrees(tables.sigma).tolist(), "psi": np.degrees(tables.psi).tolist()}},
+        "settings": {
+            "aircraft": aircraft.name,
+            "aircraft_file": None if args.aircraft is None else str(args.aircraft),
+            "cg_x_over_c": aircraft.cg,
+            "sigma_deg": sigma_deg,
+            "rig_speed_m_s": args.speed,
+            "rig_psi0_deg": args.psi0_deg,
+            "rig_guesses": args.rig_guesses,
+            "onset_check": None
+            if onset is None
+            else {"release_deg": onset[0], "periods": onset[1], "steps_per_period": ONSET_STEPS_PER_PERIOD},
+            "tables_file": None if args.tables is None else str(args.tables),
+            "separation": tables.settings.get("separation", not args.attached) if args.tables else not args.attached,
+            "wing": None if wing is None else wing.describe(),
+            "table_grid_deg": {"sigma": np.degrees(tables.sigma).tolist(), "psi": np.degrees(tables.psi).tolist()},
+        },
         "points": points,
         "wings_level_rig": level,
         "failures": failures,
         "n_modes": len(rows),
         "wall_time_s": {"tables": t_build, "trim_and_linearise": t_trim, "total": time.perf_counter() - t0},
-        "files": ["stability.csv", "stability.json", "stability_eigenvalues.png", "stability_modes.png",
-                  "stability_onset.png"],
+        "files": [
+            "stability.csv",
+            "stability.json",
+            "stability_eigenvalues.png",
+            "stability_modes.png",
+            "stability_onset.png",
+        ],
         "not_flight_modes": "zero roots of position and heading, quaternion-norm root: left out",
     }
     write_summary(args.out / "stability.json", summary, default=finite_or_none, allow_nan=False)
@@ -437,22 +542,30 @@ def run(args) -> dict:
 def _report(summary, args):
     """Print what the run found (the command line's output)."""
     w = summary["wall_time_s"]
-    print(f"done in {w['total']:.1f} s (tables {w['tables']:.1f} s, trims {w['trim_and_linearise']:.1f} s); "
-          f"{summary['n_modes']} modes in {args.out}/")
+    print(
+        f"done in {w['total']:.1f} s (tables {w['tables']:.1f} s, trims {w['trim_and_linearise']:.1f} s); "
+        f"{summary['n_modes']} modes in {args.out}/"
+    )
     level = summary["wings_level_rig"]
     if level["sigma_deg"]:
+
         def fmt(v):
             return ", ".join(f"{s:.2f}" for s in v) or "none"
-        print(f"  wings-level rig oscillation over sigma {level['sigma_deg'][0]:g}..{level['sigma_deg'][-1]:g} deg: "
-              f"onset of growth at sigma (deg) linear {fmt(level['linear_onset_sigma_deg'])}, "
-              f"nonlinear {fmt(level['nonlinear_onset_sigma_deg'])}")
+
+        print(
+            f"  wings-level rig oscillation over sigma {level['sigma_deg'][0]:g}..{level['sigma_deg'][-1]:g} deg: "
+            f"onset of growth at sigma (deg) linear {fmt(level['linear_onset_sigma_deg'])}, "
+            f"nonlinear {fmt(level['nonlinear_onset_sigma_deg'])}"
+        )
     for config in CONFIGS:
         failed = [f for f in summary["failures"] if f["config"] == config]
         if not failed:
             continue
         where = ", ".join(f"{f['sigma_deg']:g}" for f in failed)
-        print(f"  {config}: no trim at {len(failed)} of {len(summary['settings']['sigma_deg'])} sigma "
-              f"({where} deg); at {failed[0]['sigma_deg']:g} deg: {failed[0]['message']}")
+        print(
+            f"  {config}: no trim at {len(failed)} of {len(summary['settings']['sigma_deg'])} sigma "
+            f"({where} deg); at {failed[0]['sigma_deg']:g} deg: {failed[0]['message']}"
+        )
 
 
 def main(argv=None) -> int:

@@ -57,16 +57,29 @@ from ._roll import add_table_arguments, analyse_roll, check_release, check_relea
 #: these defaults into its own sub-folder of --out.
 PRESETS = {
     "levin-katz": {  # Levin & Katz, J. Aircraft 21(1), 1984: only the 80 deg wing rocked
-        "ar1-76deg": {"aspect_ratio": 1.0, "inertia": 0.05, "sigma_deg": [20.0, 25.0, 30.0],
-                      "table_sigma_deg": [20.0, 25.0, 30.0, 35.0]},
-        "ar0.705-80deg": {"aspect_ratio": 0.7053, "inertia": 0.036, "sigma_deg": [30.0, 35.0],
-                          "table_sigma_deg": [25.0, 30.0, 35.0, 40.0],  # its rock reaches 40-55 deg of roll
-                          "table_psi_deg": [0.0, 5.0, 10.0, 15.0, 20.0, 30.0, 45.0, 60.0]},
+        "ar1-76deg": {
+            "aspect_ratio": 1.0,
+            "inertia": 0.05,
+            "sigma_deg": [20.0, 25.0, 30.0],
+            "table_sigma_deg": [20.0, 25.0, 30.0, 35.0],
+        },
+        "ar0.705-80deg": {
+            "aspect_ratio": 0.7053,
+            "inertia": 0.036,
+            "sigma_deg": [30.0, 35.0],
+            "table_sigma_deg": [25.0, 30.0, 35.0, 40.0],  # its rock reaches 40-55 deg of roll
+            "table_psi_deg": [0.0, 5.0, 10.0, 15.0, 20.0, 30.0, 45.0, 60.0],
+        },
     },
 }
 #: Settings every wing of a preset shares: release, length, heavy-rig coupling, the tables' psi.
-PRESET_COMMON = {"phi0_deg": 5.0, "travel": 120.0, "coupling": "explicit",
-                 "table_psi_deg": [0.0, 5.0, 10.0, 15.0, 20.0, 30.0, 45.0]}
+PRESET_COMMON = {
+    "phi0_deg": 5.0,
+    "travel": 120.0,
+    "coupling": "explicit",
+    "table_psi_deg": [0.0, 5.0, 10.0, 15.0, 20.0, 30.0, 45.0],
+}
+
 
 def _parser():
     p = argparse.ArgumentParser(prog="python -m scenarios.wing_rock", description=__doc__.split("\n\n")[0])
@@ -76,18 +89,30 @@ def _parser():
     p.add_argument("--speed", type=float, default=15.0, help="tunnel speed, m/s")
     p.add_argument("--travel", type=float, default=30.0, help="chords travelled after the release")
     p.add_argument("--damping", type=float, default=0.0, help="bearing damping of the rig, N m s")
-    p.add_argument("--inertia", type=float, default=None,
-                   help="roll inertia of the rig, kg m^2 (default the aircraft's Ixx; a heavier model rolls at a "
-                        "lower reduced frequency, nearer Eq. (1)'s quasi-steady range)")
+    p.add_argument(
+        "--inertia",
+        type=float,
+        default=None,
+        help="roll inertia of the rig, kg m^2 (default the aircraft's Ixx; a heavier model rolls at a "
+        "lower reduced frequency, nearer Eq. (1)'s quasi-steady range)",
+    )
     p.add_argument("--last-fraction", type=float, default=0.5, help="part of the history classified")
     p.add_argument("--no-coupled", action="store_true", help="table model only")
-    p.add_argument("--coupling", choices=("iterated", "explicit"), default="iterated",
-                   help="coupled mode's hand-off: sub-iterated (default; needed by the light model, whose "
-                        "coupling strength mu is 1.8) or explicit (enough for mu < 1/3, e.g. with --inertia)")
+    p.add_argument(
+        "--coupling",
+        choices=("iterated", "explicit"),
+        default="iterated",
+        help="coupled mode's hand-off: sub-iterated (default; needed by the light model, whose "
+        "coupling strength mu is 1.8) or explicit (enough for mu < 1/3, e.g. with --inertia)",
+    )
     p.add_argument("--repeats", type=int, default=3, help="timed repeats of each table run (after compiling)")
-    p.add_argument("--preset", choices=sorted(PRESETS), default=None,
-                   help="run a published free-to-roll test instead (levin-katz: the 76 and 80 deg deltas, "
-                        "one sub-folder of --out each; a few minutes); options given override the preset's")
+    p.add_argument(
+        "--preset",
+        choices=sorted(PRESETS),
+        default=None,
+        help="run a published free-to-roll test instead (levin-katz: the 76 and 80 deg deltas, "
+        "one sub-folder of --out each; a few minutes); options given override the preset's",
+    )
     add_table_arguments(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     return p
@@ -107,9 +132,14 @@ def _figure(path, results, phi0_deg):
             if way in r:
                 h = r[way]["history"]
                 c = r[way]["analysis"]
-                ax.plot(h["travel"], np.degrees(h["phi_r"]), style, lw=1.0,
-                        label=f"{way}: {c['classification']}, last peaks {c['amplitude_deg']:.2g} deg, "
-                              + (f"{c['frequency_hz']:.3g} Hz" if c["frequency_hz"] is not None else "no oscillation"))
+                ax.plot(
+                    h["travel"],
+                    np.degrees(h["phi_r"]),
+                    style,
+                    lw=1.0,
+                    label=f"{way}: {c['classification']}, last peaks {c['amplitude_deg']:.2g} deg, "
+                    + (f"{c['frequency_hz']:.3g} Hz" if c["frequency_hz"] is not None else "no oscillation"),
+                )
         ax.axhline(0.0, color="0.7", lw=0.5)
         ax.set_ylabel("roll angle phi_r, deg")
         ax.set_title(f"sigma = {r['sigma_deg']:g} deg, released at {phi0_deg:g} deg", fontsize=9)
@@ -140,8 +170,9 @@ def run(args) -> dict:
     from tqdm import tqdm
 
     for sigma_deg in tqdm(args.sigma_deg, desc="wing rock", unit="sigma", disable=not progress):
-        rig = fs.free_to_roll(aircraft, sigma=math.radians(sigma_deg), speed=args.speed, damping=args.damping,
-                              inertia=args.inertia)
+        rig = fs.free_to_roll(
+            aircraft, sigma=math.radians(sigma_deg), speed=args.speed, damping=args.damping, inertia=args.inertia
+        )
         x0 = rig.initial_state(x0_phi, 0.0)
         r = {"sigma_deg": sigma_deg}
         # table: compile once (timed), then the timed repeats on the same system
@@ -156,9 +187,15 @@ def run(args) -> dict:
             tr = fs.simulate(system, None, x0, travel=args.travel, options=options)
             times.append(time.perf_counter() - t1)
         tr.to_csv(args.out / f"roll_table_sigma{sigma_deg:g}.csv")
-        r["table"] = {"history": _history(tr), "wall_time_s": float(np.median(times)), "wall_time_first_s": first,
-                      "status": tr.status, "event": tr.event, "message": tr.message,
-                      "analysis": analyse_roll(tr.time, tr.states[:, 0], last_fraction=args.last_fraction, event=tr.event)}
+        r["table"] = {
+            "history": _history(tr),
+            "wall_time_s": float(np.median(times)),
+            "wall_time_first_s": first,
+            "status": tr.status,
+            "event": tr.event,
+            "message": tr.message,
+            "analysis": analyse_roll(tr.time, tr.states[:, 0], last_fraction=args.last_fraction, event=tr.event),
+        }
         if not args.no_coupled:
             block = fs.CoupledVLMAero(wing, aircraft, separation=separation, speed=args.speed)
             t1 = time.perf_counter()
@@ -170,9 +207,14 @@ def run(args) -> dict:
             # the coupled samples start at t_1 = h; put the release in front for the analysis
             t_c = np.concatenate([[0.0], cr.time])
             phi_c = np.concatenate([[x0_phi], cr.states[:, 0]])
-            r["coupled"] = {"history": {"travel": t_c * args.speed / aircraft.chord, "time": t_c, "phi_r": phi_c},
-                            "wall_time_s": wall, "status": cr.status, "event": cr.event, "message": cr.message,
-                            "analysis": analyse_roll(t_c, phi_c, last_fraction=args.last_fraction, event=cr.event)}
+            r["coupled"] = {
+                "history": {"travel": t_c * args.speed / aircraft.chord, "time": t_c, "phi_r": phi_c},
+                "wall_time_s": wall,
+                "status": cr.status,
+                "event": cr.event,
+                "message": cr.message,
+                "analysis": analyse_roll(t_c, phi_c, last_fraction=args.last_fraction, event=cr.event),
+            }
             r["cost_ratio_coupled_over_table"] = wall / r["table"]["wall_time_s"]
             r["cost_ratio_coupled_over_table_first"] = wall / first
         results.append(r)
@@ -182,14 +224,29 @@ def run(args) -> dict:
         return {k: v for k, v in way.items() if k != "history"}
 
     summary = {
-        "settings": {"sigma_deg": list(args.sigma_deg), "phi0_deg": args.phi0_deg, "speed_m_s": args.speed,
-                     "travel_chords": args.travel, "damping_N_m_s": args.damping,
-                     "inertia_kg_m2": args.inertia, "last_fraction": args.last_fraction,
-                     "separation": separation, "wing": wing.describe(), "aircraft": aircraft.name,
-                     "table_grid_deg": {"sigma": list(args.table_sigma_deg), "psi": list(args.table_psi_deg)},
-                     "table_method": "rk4 at c/50U (compiled)", "coupling": args.coupling},
-        "results": [{"sigma_deg": r["sigma_deg"], **{w: clean(r[w]) for w in ("table", "coupled") if w in r},
-                     **{k: r[k] for k in r if k.startswith("cost_ratio")}} for r in results],
+        "settings": {
+            "sigma_deg": list(args.sigma_deg),
+            "phi0_deg": args.phi0_deg,
+            "speed_m_s": args.speed,
+            "travel_chords": args.travel,
+            "damping_N_m_s": args.damping,
+            "inertia_kg_m2": args.inertia,
+            "last_fraction": args.last_fraction,
+            "separation": separation,
+            "wing": wing.describe(),
+            "aircraft": aircraft.name,
+            "table_grid_deg": {"sigma": list(args.table_sigma_deg), "psi": list(args.table_psi_deg)},
+            "table_method": "rk4 at c/50U (compiled)",
+            "coupling": args.coupling,
+        },
+        "results": [
+            {
+                "sigma_deg": r["sigma_deg"],
+                **{w: clean(r[w]) for w in ("table", "coupled") if w in r},
+                **{k: r[k] for k in r if k.startswith("cost_ratio")},
+            }
+            for r in results
+        ],
         "tables_wall_time_s": t_build,
         "wall_time_s": time.perf_counter() - t0,
         "files": ["wing_rock.json", "wing_rock.png"] + sorted(p.name for p in args.out.glob("roll_*_sigma*.csv")),
@@ -207,18 +264,26 @@ def _report(summary, args):
             if w in r:
                 a = r[w]["analysis"]
                 f = f"{a['frequency_hz']:.3g} Hz" if a["frequency_hz"] is not None else "-"
-                parts.append(f"{w}: {a['classification']}, amplitude {a['amplitude_deg']:.3g} deg, {f}, "
-                             f"{r[w]['wall_time_s']:.3g} s")
-        ratio = f"; coupled / table {r['cost_ratio_coupled_over_table']:.0f} x" if "cost_ratio_coupled_over_table" in r else ""
+                parts.append(
+                    f"{w}: {a['classification']}, amplitude {a['amplitude_deg']:.3g} deg, {f}, "
+                    f"{r[w]['wall_time_s']:.3g} s"
+                )
+        ratio = (
+            f"; coupled / table {r['cost_ratio_coupled_over_table']:.0f} x"
+            if "cost_ratio_coupled_over_table" in r
+            else ""
+        )
         print(f"  sigma {r['sigma_deg']:g} deg: " + "; ".join(parts) + ratio)
 
 
 def _preset_parser(preset: str, wing: str):
     """The scenario's parser with the defaults of one wing of ``preset``."""
+
     def parser():
         p = _parser()
         p.set_defaults(**{**PRESET_COMMON, **PRESETS[preset][wing]})
         return p
+
     return parser
 
 

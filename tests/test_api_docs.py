@@ -25,7 +25,10 @@ def _undocumented(obj) -> list[str]:
     elif inspect.isclass(obj) and dataclasses.is_dataclass(obj):
         names, doc = [f.name for f in dataclasses.fields(obj) if f.init], obj.__doc__ or ""
     elif inspect.isclass(obj) and obj.__init__ is not object.__init__ and inspect.isfunction(obj.__init__):
-        names, doc = list(inspect.signature(obj.__init__).parameters), (obj.__doc__ or "") + (obj.__init__.__doc__ or "")
+        names, doc = (
+            list(inspect.signature(obj.__init__).parameters),
+            (obj.__doc__ or "") + (obj.__init__.__doc__ or ""),
+        )
     else:
         return []
     return [n for n in names if n not in SKIP and not n.startswith("_") and n not in doc]
@@ -53,8 +56,9 @@ def test_no_public_function_swallows_unknown_keywords(package):
     """A misspelt keyword is an error, never silently ignored: no public function or class of
     the packages' faces takes ``**kwargs`` (the few methods that forward them are tested
     below)."""
-    swallowing = [name for name, obj in _public(package)
-                  if callable(obj) and name not in FORWARDING and _accepts_any_keyword(obj)]
+    swallowing = [
+        name for name, obj in _public(package) if callable(obj) and name not in FORWARDING and _accepts_any_keyword(obj)
+    ]
     assert not swallowing, swallowing
 
 

@@ -52,9 +52,13 @@ def _steady_sheet(shed_core=1.0):
     return s
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "the sheet carries more circulation than Brown & Michael's vortex, as the separated CN exceeds "
-    "the suction analogy (docs/method.md, 'Status of the separated solution')"))
+@pytest.mark.xfail(
+    strict=True,
+    reason=(
+        "the sheet carries more circulation than Brown & Michael's vortex, as the separated CN exceeds "
+        "the suction analogy (docs/method.md, 'Status of the separated solution')"
+    ),
+)
 def test_leading_edge_vortex_strength_at_the_trailing_edge_near_brown_michael():
     """Leading-edge separation, AR 1 delta, 10 rows, steady at 20 deg: the free sheet's
     circulation crossing x = 0.95 c (UnsteadyVLM.free_vorticity_centroid) against Brown &
@@ -78,6 +82,8 @@ def test_young_core_brings_the_sheet_circulation_near_conical_along_the_chord():
     w, a = _steady_sheet().wing, np.radians(20.0)
     for x in (0.35, 0.5, 0.65, 0.8):
         reference = bm.circulation(a, w.span / (2 * w.root_chord), x * w.root_chord)
-        default, young = (abs(_steady_sheet(f).free_vorticity_centroid(x * w.root_chord)["starboard"][2]) / reference
-                          for f in (1.0, 0.25))
+        default, young = (
+            abs(_steady_sheet(f).free_vorticity_centroid(x * w.root_chord)["starboard"][2]) / reference
+            for f in (1.0, 0.25)
+        )
         assert default > 1.2 and 0.75 < young < min(default, 1.5), (x, default, young)

@@ -89,25 +89,32 @@ def _entries(folder):
 
 
 # ---------------------------------------------------------------------------- input checks
-@pytest.mark.parametrize("change, error, match", [
-    ({"wing": vlm.delta_wing().describe()}, TypeError, "wing must be a vlm.Wing"),
-    ({"sigma": [20.0, 25.0]}, ValueError, "sigma grid .*degrees given"),
-    ({"psi": []}, ValueError, "psi grid must be a non-empty"),
-    ({"sigma": DEG([25.0, 20.0])}, ValueError, "sigma grid must be strictly increasing"),
-    ({"sigma": DEG([[20.0, 25.0]])}, ValueError, "sigma grid must be a non-empty 1-D"),
-    ({"psi": [0.0, float("nan")]}, ValueError, "psi grid must be .*finite"),
-    ({"sigma": [1.565]}, ValueError, "pitch amplitude reaches"),
-    ({"executor": "pool"}, TypeError, "executor must be a concurrent.futures.Executor"),
-    ({"motions": {"pitch_amplitude": 0.01}}, TypeError, "motions must be an aero.CharacteristicMotions"),
-    ({"options": {"core": 0.5}}, TypeError, "options must be a vlm.SolverOptions"),
-    ({"separation": "yes"}, TypeError, "separation must be True or False"),
-    ({"speed": 0.0}, ValueError, r"speed must be a finite number in \(0"),
-    ({"workers": 0}, ValueError, "workers .*must be an integer >= 1"),
-    ({"workers": 2.0}, TypeError, "workers .*must be an integer"),
-    ({"on_run": "print"}, TypeError, "on_run must be a callable"),
-    ({"cache_dir": __file__}, ValueError, "cache_dir must be a directory"),
-    ({"motions": CharacteristicMotions(pitch_frequency=3.0)}, ValueError, "pitch_frequency = 3.0 .*steps per cycle"),
-])
+@pytest.mark.parametrize(
+    "change, error, match",
+    [
+        ({"wing": vlm.delta_wing().describe()}, TypeError, "wing must be a vlm.Wing"),
+        ({"sigma": [20.0, 25.0]}, ValueError, "sigma grid .*degrees given"),
+        ({"psi": []}, ValueError, "psi grid must be a non-empty"),
+        ({"sigma": DEG([25.0, 20.0])}, ValueError, "sigma grid must be strictly increasing"),
+        ({"sigma": DEG([[20.0, 25.0]])}, ValueError, "sigma grid must be a non-empty 1-D"),
+        ({"psi": [0.0, float("nan")]}, ValueError, "psi grid must be .*finite"),
+        ({"sigma": [1.565]}, ValueError, "pitch amplitude reaches"),
+        ({"executor": "pool"}, TypeError, "executor must be a concurrent.futures.Executor"),
+        ({"motions": {"pitch_amplitude": 0.01}}, TypeError, "motions must be an aero.CharacteristicMotions"),
+        ({"options": {"core": 0.5}}, TypeError, "options must be a vlm.SolverOptions"),
+        ({"separation": "yes"}, TypeError, "separation must be True or False"),
+        ({"speed": 0.0}, ValueError, r"speed must be a finite number in \(0"),
+        ({"workers": 0}, ValueError, "workers .*must be an integer >= 1"),
+        ({"workers": 2.0}, TypeError, "workers .*must be an integer"),
+        ({"on_run": "print"}, TypeError, "on_run must be a callable"),
+        ({"cache_dir": __file__}, ValueError, "cache_dir must be a directory"),
+        (
+            {"motions": CharacteristicMotions(pitch_frequency=3.0)},
+            ValueError,
+            "pitch_frequency = 3.0 .*steps per cycle",
+        ),
+    ],
+)
 def test_bad_input_raises_naming_the_value(change, error, match):
     """A wrong type raises TypeError, a wrong value ValueError, each naming the value."""
     args = {"wing": SEP_WING, "sigma": DEG([25.0]), "psi": DEG([0.0]), "executor": SerialExecutor()}
@@ -233,8 +240,15 @@ def test_settings_and_diagnostics_are_recorded_and_saved(reference, tmp_path):
     assert s["pitch"]["steps_per_cycle"] == 16 and s["pitch"]["reduced_frequency"] == pytest.approx(0.3, rel=0.03)
     assert s["motions"]["coning_rates"] == [0.05] and s["code"]["vlm_sources"]
     d = tables.diagnostics
-    for name in ("steady/met", "coning/travel", "pitch/cycle_change/CN", "roll/mean_error/Cl", "roll/slope_error/Cm",
-                 "parity/psi_dot/CN", "parity/static/Cl"):
+    for name in (
+        "steady/met",
+        "coning/travel",
+        "pitch/cycle_change/CN",
+        "roll/mean_error/Cl",
+        "roll/slope_error/Cm",
+        "parity/psi_dot/CN",
+        "parity/static/Cl",
+    ):
         assert name in d and d[name].shape == (1, 2)
     assert "pitch/slope_error/CN" not in d  # a single sigma: no finite difference
     assert np.isnan(d["parity/static/Cl"][0, 1]) and np.isfinite(d["parity/static/Cl"][0, 0])
@@ -249,8 +263,15 @@ def test_divergence_is_reported_with_the_grid_point_and_motion():
     run's name in the message; it is a vlm.VLMDivergenceError, and it survives pickling
     (it may come back from a worker process)."""
     with pytest.raises(RunDivergedError) as err:
-        build_tables(SEP_WING, DEG([25.0]), DEG([5.0]), SerialExecutor(), motions=SEP_MOTIONS,
-                     options=vlm.SolverOptions(scheme=vlm.NumericalScheme(max_wake_speed=0.5)), progress=False)
+        build_tables(
+            SEP_WING,
+            DEG([25.0]),
+            DEG([5.0]),
+            SerialExecutor(),
+            motions=SEP_MOTIONS,
+            options=vlm.SolverOptions(scheme=vlm.NumericalScheme(max_wake_speed=0.5)),
+            progress=False,
+        )
     e = err.value
     assert isinstance(e, vlm.VLMDivergenceError) and e.step == 2 and "wake node speed" in e.quantity
     assert "sigma = 25 deg, psi = 5 deg" in str(e) and "VLM diverged at step 2" in str(e)
@@ -275,6 +296,7 @@ def test_second_build_comes_from_the_cache_bitwise(reference, tmp_path):
 def test_an_interrupted_build_redoes_only_the_missing_runs(reference, tmp_path):
     """The hook stops the build after 3 computed runs (as an interrupt would): those 3 are in
     the cache, and the rerun computes exactly the other 5."""
+
     class Stop(Exception):
         pass
 
@@ -317,8 +339,15 @@ def test_corrupt_or_foreign_entries_are_detected_and_recomputed(reference, tmp_p
     junk.write_text("not a cache entry")
     log = []
     with pytest.warns(RuntimeWarning) as caught:
-        tables = build_tables(SEP_WING, *SEP_GRID, SerialExecutor(), motions=SEP_MOTIONS, cache_dir=tmp_path,
-                              progress=False, on_run=log.append)
+        tables = build_tables(
+            SEP_WING,
+            *SEP_GRID,
+            SerialExecutor(),
+            motions=SEP_MOTIONS,
+            cache_dir=tmp_path,
+            progress=False,
+            on_run=log.append,
+        )
     text = " ".join(str(w.message) for w in caught)
     assert "unreadable" in text and "holds another run" in text and "checksum mismatch" in text
     assert _events(log).count("computed") == 4
@@ -340,21 +369,49 @@ def test_entries_with_a_valid_checksum_but_impossible_histories_are_recomputed(r
     entries = []
     for name in _entries(tmp_path):
         with np.load(tmp_path / name) as z:
-            entries.append((name, str(z["key"]), RunRecord(z["time"], z["travel"],
-                                                           {k: z[f"coef/{k}"] for k in vlm.COEFFICIENTS}, None)))
+            entries.append(
+                (
+                    name,
+                    str(z["key"]),
+                    RunRecord(z["time"], z["travel"], {k: z[f"coef/{k}"] for k in vlm.COEFFICIENTS}, None),
+                )
+            )
     entries.sort(key=lambda e: -len(e[2].time))  # the longest are oscillations: fixed travel
     (short_name, short_key, longest), (nan_name, nan_key, nan_rec), (rev_name, rev_key, rev_rec) = entries[:3]
     n = len(longest.time) // 2
-    store_record(tmp_path, short_key, RunRecord(longest.time[:n], longest.travel[:n],
-                                                {k: v[:n] for k, v in longest.coefficients.items()}, None))
-    store_record(tmp_path, nan_key, RunRecord(nan_rec.time, nan_rec.travel,
-                                              {**nan_rec.coefficients, "CN": np.full_like(nan_rec.time, np.nan)}, None))
-    store_record(tmp_path, rev_key, RunRecord(rev_rec.time[::-1].copy(), rev_rec.travel[::-1].copy(),
-                                              {k: v[::-1].copy() for k, v in rev_rec.coefficients.items()}, None))
+    store_record(
+        tmp_path,
+        short_key,
+        RunRecord(longest.time[:n], longest.travel[:n], {k: v[:n] for k, v in longest.coefficients.items()}, None),
+    )
+    store_record(
+        tmp_path,
+        nan_key,
+        RunRecord(
+            nan_rec.time, nan_rec.travel, {**nan_rec.coefficients, "CN": np.full_like(nan_rec.time, np.nan)}, None
+        ),
+    )
+    store_record(
+        tmp_path,
+        rev_key,
+        RunRecord(
+            rev_rec.time[::-1].copy(),
+            rev_rec.travel[::-1].copy(),
+            {k: v[::-1].copy() for k, v in rev_rec.coefficients.items()},
+            None,
+        ),
+    )
     log = []
     with pytest.warns(RuntimeWarning) as caught:
-        tables = build_tables(SEP_WING, *SEP_GRID, SerialExecutor(), motions=SEP_MOTIONS, cache_dir=tmp_path,
-                              progress=False, on_run=log.append)
+        tables = build_tables(
+            SEP_WING,
+            *SEP_GRID,
+            SerialExecutor(),
+            motions=SEP_MOTIONS,
+            cache_dir=tmp_path,
+            progress=False,
+            on_run=log.append,
+        )
     text = " ".join(str(w.message) for w in caught)
     assert "non-finite values in coef/CN" in text and "not increasing" in text and f"{n} steps, the run has" in text
     for name in (short_name, nan_name, rev_name):
@@ -392,8 +449,9 @@ def test_cache_key_covers_everything_that_determines_a_run():
     others = {
         run_key(runs[1], ident, vlm.SolverOptions(), True, 1.0, fp),  # another motion
         run_key(runs[0], _wing_identity(vlm.delta_wing(rows=4)), vlm.SolverOptions(), True, 1.0, fp),
-        run_key(runs[0], _wing_identity(vlm.delta_wing(rows=3, moment_reference=0.4)), vlm.SolverOptions(), True, 1.0,
-                fp),  # another reference point: the same lattice, other loads
+        run_key(
+            runs[0], _wing_identity(vlm.delta_wing(rows=3, moment_reference=0.4)), vlm.SolverOptions(), True, 1.0, fp
+        ),  # another reference point: the same lattice, other loads
         run_key(runs[0], ident, vlm.SolverOptions(core=0.4), True, 1.0, fp),
         run_key(runs[0], ident, vlm.SolverOptions(), False, 1.0, fp),
         run_key(runs[0], ident, vlm.SolverOptions(), True, 2.0, fp),
@@ -401,12 +459,21 @@ def test_cache_key_covers_everything_that_determines_a_run():
     }
     assert base not in others and len(others) == 7
     # the steady-state test matters for steady runs only
-    tighter, _ = plan_runs(SEP_WING, DEG([25.0]), DEG([0.0]),
-                           CharacteristicMotions(pitch_frequency=0.3, roll_frequency=0.3, transient=2.0, max_travel=3.0,
-                                                 steady_tolerance=1e-4), vlm.SolverOptions(), True, 1.0)
+    tighter, _ = plan_runs(
+        SEP_WING,
+        DEG([25.0]),
+        DEG([0.0]),
+        CharacteristicMotions(
+            pitch_frequency=0.3, roll_frequency=0.3, transient=2.0, max_travel=3.0, steady_tolerance=1e-4
+        ),
+        vlm.SolverOptions(),
+        True,
+        1.0,
+    )
     assert run_key(tighter[0], ident, vlm.SolverOptions(), True, 1.0, fp) != base
-    assert run_key(tighter[2], ident, vlm.SolverOptions(), True, 1.0, fp) == run_key(runs[2], ident, vlm.SolverOptions(),
-                                                                                     True, 1.0, fp)
+    assert run_key(tighter[2], ident, vlm.SolverOptions(), True, 1.0, fp) == run_key(
+        runs[2], ident, vlm.SolverOptions(), True, 1.0, fp
+    )
 
 
 # ---------------------------------------------------------------------------- executors
@@ -422,9 +489,13 @@ def test_process_pool_gives_bitwise_identical_tables(reference, capsys):
 def test_dask_executor_gives_bitwise_identical_tables(reference):
     """dask.distributed's Client.get_executor() on a 2-process LocalCluster (one thread
     each) reproduces the serial build bitwise."""
-    distributed = pytest.importorskip("distributed", reason="dask[distributed] is not installed (pip install -e .[test])")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
-            distributed.Client(cluster) as client:
+    distributed = pytest.importorskip(
+        "distributed", reason="dask[distributed] is not installed (pip install -e .[test])"
+    )
+    with (
+        distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster,
+        distributed.Client(cluster) as client,
+    ):
         tables, _ = _small(client.get_executor())
     _assert_bitwise_equal(tables, reference[0])
     assert math.isfinite(tables.static["CN"][0, 0])
@@ -434,8 +505,9 @@ def test_any_grid_works_negative_sigma_and_psi_without_zero():
     """A grid need not be the paper's: negative sigma (the wing upside down) and a psi grid
     without 0 (no mirror partners, so no parity diagnostics; Tables.mirrored still completes
     it).  Attached flow on 12 panels, 16 runs."""
-    tables, _ = _quiet_build(vlm.delta_wing(rows=3), DEG([-5.0, 5.0]), DEG([3.0, 8.0]), SerialExecutor(),
-                             separation=False)
+    tables, _ = _quiet_build(
+        vlm.delta_wing(rows=3), DEG([-5.0, 5.0]), DEG([3.0, 8.0]), SerialExecutor(), separation=False
+    )
     assert tables.static["CN"].shape == (2, 2)
     assert np.all(tables.static["CN"][0] < 0) and np.all(tables.static["CN"][1] > 0)
     assert not [n for n in tables.diagnostics if n.startswith("parity/")]

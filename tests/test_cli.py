@@ -36,7 +36,11 @@ def test_module_json_subprocess():
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     proc = subprocess.run(
         [sys.executable, "-m", "vlm", *SMALL, "--attached", "--json"],
-        capture_output=True, text=True, timeout=120, cwd=ROOT, env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=ROOT,
+        env=env,
     )
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)
@@ -55,7 +59,12 @@ def test_module_json_subprocess():
 def test_module_usage_error_subprocess():
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     proc = subprocess.run(
-        [sys.executable, "-m", "vlm", "--rows", "0"], capture_output=True, text=True, timeout=120, cwd=ROOT, env=env,
+        [sys.executable, "-m", "vlm", "--rows", "0"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=ROOT,
+        env=env,
     )
     assert proc.returncode == 2
     assert "--rows" in proc.stderr
@@ -65,8 +74,14 @@ def test_aero_build_runs_as_a_module_without_a_runpy_warning():
     """`python -m aero.build` is executed once: the package does not import it before runpy
     runs it as __main__ (which warns "found in sys.modules ... unpredictable behaviour")."""
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    proc = subprocess.run([sys.executable, "-W", "error::RuntimeWarning", "-m", "aero.build", "--help"],
-                          capture_output=True, text=True, timeout=120, cwd=ROOT, env=env)
+    proc = subprocess.run(
+        [sys.executable, "-W", "error::RuntimeWarning", "-m", "aero.build", "--help"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=ROOT,
+        env=env,
+    )
     assert proc.returncode == 0, proc.stderr
     assert "found in sys.modules" not in proc.stderr and "usage: python -m aero.build" in proc.stdout
 
@@ -114,8 +129,20 @@ def test_table_output(capsys):
         (["--motion", "pitch", "--amplitude-deg", "5", "--kb", "0.15"], {"omega_rad_s": 0.6}),
         (["--motion", "roll", "--psi-deg", "10", "--amplitude-deg", "8"], {"omega_rad_s": 0.4}),
         (
-            ["--motion", "combined", "--sigma1-deg", "4", "--kb1", "0.1", "--psi1-deg", "6",
-             "--kb2", "0.05", "--rate", "0.05"],
+            [
+                "--motion",
+                "combined",
+                "--sigma1-deg",
+                "4",
+                "--kb1",
+                "0.1",
+                "--psi1-deg",
+                "6",
+                "--kb2",
+                "0.05",
+                "--rate",
+                "0.05",
+            ],
             {"omega1_rad_s": 0.4, "omega2_rad_s": 0.2, "omega3_rad_s": 0.05 * 2 / 0.5},
         ),
     ],
@@ -130,9 +157,28 @@ def test_motions_and_rate_conversion(capsys, motion_args, derived):
 
 
 def test_rectangular_paper_preset_and_overrides(capsys):
-    data = run_json(["--planform", "rectangular", "--aspect-ratio", "2", "--columns", "4", "--preset", "paper",
-                     "--travel", "1.5", "--attached", "--wake-length", "2", "--core", "0.3",
-                     "--shed-core", "0.5"], capsys)
+    data = run_json(
+        [
+            "--planform",
+            "rectangular",
+            "--aspect-ratio",
+            "2",
+            "--columns",
+            "4",
+            "--preset",
+            "paper",
+            "--travel",
+            "1.5",
+            "--attached",
+            "--wake-length",
+            "2",
+            "--core",
+            "0.3",
+            "--shed-core",
+            "0.5",
+        ],
+        capsys,
+    )
     assert data["wing"]["planform"] == "rectangular"
     assert data["wing"]["rows"] == 5 and data["wing"]["columns"] == 4  # paper preset: 5 rows
     opts = data["settings"]["solver_options"]
@@ -168,8 +214,10 @@ def test_separated_flow_pictures(tmp_path, capsys, option, what):
 
 def test_wake_attached_rectangular(tmp_path, capsys):
     wake = tmp_path / "rect_wake.png"
-    code, _, err = run_main(["--planform", "rectangular", "--rows", "2", "--columns", "4", "--travel", "1.5",
-                             "--attached", "--wake", wake], capsys)
+    code, _, err = run_main(
+        ["--planform", "rectangular", "--rows", "2", "--columns", "4", "--travel", "1.5", "--attached", "--wake", wake],
+        capsys,
+    )
     assert code == 0, err
     assert wake.stat().st_size > 10_000 and wake.read_bytes().startswith(PNG_MAGIC)
 
@@ -200,7 +248,10 @@ def test_plotting_functions_return_path(tmp_path):
         (["--motion", "pitch", "--travel", "1", "--sigma-deg", "60", "--amplitude-deg", "40"], "--amplitude-deg"),
         (["--motion", "pitch", "--travel", "1", "--kb", "0"], "--kb"),
         (["--motion", "combined", "--travel", "1", "--sigma1-deg", "5"], "--kb1"),
-        (["--motion", "pitch", "--travel", "1", "--reduced-frequency", "0.2"], "give --kb = --reduced-frequency x b / c"),
+        (
+            ["--motion", "pitch", "--travel", "1", "--reduced-frequency", "0.2"],
+            "give --kb = --reduced-frequency x b / c",
+        ),
         (["--motion", "combined", "--travel", "1", "--k2", "0.2"], "--kb2 0.1"),
         (["--time-step", "0"], "--time-step"),
         (["--core", "-1"], "--core"),
@@ -267,11 +318,20 @@ def test_wake_of_steady_state_run(tmp_path, monkeypatch, capsys, keep_bytes):
     assert shown[0].travel == pytest.approx(data["travel"])
 
 
-@pytest.mark.parametrize(("module", "factory"), [
-    ("vlm.cli", "build_parser"), ("aero.build", "_parser"), ("flightsim.cli", "_parser"),
-    ("scenarios.paper", "_parser"), ("scenarios.breakdown", "_parser"), ("scenarios.convergence", "_parser"),
-    ("scenarios.stability", "_parser"), ("scenarios.wing_rock", "_parser"), ("scenarios.sweep", "_parser"),
-])
+@pytest.mark.parametrize(
+    ("module", "factory"),
+    [
+        ("vlm.cli", "build_parser"),
+        ("aero.build", "_parser"),
+        ("flightsim.cli", "_parser"),
+        ("scenarios.paper", "_parser"),
+        ("scenarios.breakdown", "_parser"),
+        ("scenarios.convergence", "_parser"),
+        ("scenarios.stability", "_parser"),
+        ("scenarios.wing_rock", "_parser"),
+        ("scenarios.sweep", "_parser"),
+    ],
+)
 def test_every_command_line_documents_every_option_and_can_run_quietly(module, factory):
     """Each option of each command line (subcommands included) has a help text, and each
     command that runs VLM work can switch its progress bars off (or has them off by default)."""

@@ -361,7 +361,14 @@ def test_coefficient_definitions():
     qS = 0.5 * rho * U**2 * w.area
     F, M = np.array([1.0, 2.0, 3.0]), np.array([4.0, 5.0, 6.0])
     c = solver.coefficients(F, M, U)
-    expected = {"CX": 1 / qS, "CY": 2 / qS, "CN": -3 / qS, "Cl": 4 / (qS * w.span), "Cm": 5 / (qS * w.root_chord), "Cn": 6 / (qS * w.span)}
+    expected = {
+        "CX": 1 / qS,
+        "CY": 2 / qS,
+        "CN": -3 / qS,
+        "Cl": 4 / (qS * w.span),
+        "Cm": 5 / (qS * w.root_chord),
+        "Cn": 6 / (qS * w.span),
+    }
     assert set(c) == set(vlm.COEFFICIENTS) == set(expected)
     for k, v in expected.items():
         assert c[k] == pytest.approx(v, rel=1e-14), k
@@ -391,8 +398,10 @@ def test_moment_reference_transfer_and_cm_sign(separation):
     about the trailing edge (h = 1) nose-up: Cm > 0."""
     w = vlm.delta_wing(rows=4)
     m = vlm.Steady(0.3, 0.1)
-    runs = {h: _final(vlm.simulate(vlm.delta_wing(rows=4, moment_reference=h), m, travel=1.5, separation=separation))
-            for h in (0.0, 0.5, 1.0)}
+    runs = {
+        h: _final(vlm.simulate(vlm.delta_wing(rows=4, moment_reference=h), m, travel=1.5, separation=separation))
+        for h in (0.0, 0.5, 1.0)
+    }
     for h in (0.0, 1.0):
         for k in ("CX", "CY", "CN", "Cl"):
             assert runs[h][k] == pytest.approx(runs[0.5][k], rel=1e-9, abs=1e-12), k
@@ -626,8 +635,9 @@ def test_solver_options_replace_routes_each_setting_to_its_object():
     assert changed.scheme == vlm.NumericalScheme(bound_core=0.0, kutta="implicit")
     assert base.scheme == vlm.NumericalScheme()  # frozen: the original is untouched
     assert base.replace() == base
-    assert base.replace(scheme=vlm.NumericalScheme(clearance=0.0), kutta="implicit").scheme == \
-        vlm.NumericalScheme(clearance=0.0, kutta="implicit")
+    assert base.replace(scheme=vlm.NumericalScheme(clearance=0.0), kutta="implicit").scheme == vlm.NumericalScheme(
+        clearance=0.0, kutta="implicit"
+    )
     with pytest.raises(TypeError, match="'bound_cores'.*'bound_core'"):
         base.replace(bound_cores=0.0)
     with pytest.raises(ValueError, match="clearance"):

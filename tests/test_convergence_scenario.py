@@ -16,8 +16,22 @@ def test_suction_analogy_reference():
 
 
 def test_convergence_scenario_reduced(tmp_path):
-    rc = convergence.main(["--rows", "2", "3", "--sigma-deg", "20", "--travel", "5", "--window", "1",
-                           "--out", str(tmp_path), "--no-progress"])
+    rc = convergence.main(
+        [
+            "--rows",
+            "2",
+            "3",
+            "--sigma-deg",
+            "20",
+            "--travel",
+            "5",
+            "--window",
+            "1",
+            "--out",
+            str(tmp_path),
+            "--no-progress",
+        ]
+    )
     assert rc == 0
     summary = json.loads((tmp_path / "convergence.json").read_text())
     assert [p["rows"] for p in summary["runs"]] == [2, 3]
@@ -37,8 +51,9 @@ def test_convergence_scenario_first_order_excess(tmp_path):
     direct runs (docs/method.md, "At small incidence the excess is first order in the
     incidence"); asserted: the scenario's number equals the direct one and is positive (it
     should vanish with the lattice: tests/test_vlm_reference.py)."""
-    rc = convergence.main(["--rows", "5", "--sigma-deg", "20", "--travel", "8", "--window", "2",
-                           "--out", str(tmp_path), "--no-progress"])
+    rc = convergence.main(
+        ["--rows", "5", "--sigma-deg", "20", "--travel", "8", "--window", "2", "--out", str(tmp_path), "--no-progress"]
+    )
     assert rc == 0
     (run,) = json.loads((tmp_path / "convergence.json").read_text())["runs"]
     w, motion = vlm.delta_wing(rows=5), vlm.Steady(np.radians(0.5))
@@ -51,9 +66,28 @@ def test_convergence_scenario_with_a_fixed_core(tmp_path):
     """--core-radius holds the core radius fixed on every lattice, with the step the smaller of
     the row chord and twice the radius; --shed-core sets the core of newly shed vorticity and
     --bound-core the core with which the wing acts on free nodes."""
-    rc = convergence.main(["--rows", "2", "5", "--sigma-deg", "20", "--travel", "3", "--window", "1",
-                           "--core-radius", "0.075", "--shed-core", "0.5", "--bound-core", "0.25", "--out", str(tmp_path),
-                           "--no-progress"])
+    rc = convergence.main(
+        [
+            "--rows",
+            "2",
+            "5",
+            "--sigma-deg",
+            "20",
+            "--travel",
+            "3",
+            "--window",
+            "1",
+            "--core-radius",
+            "0.075",
+            "--shed-core",
+            "0.5",
+            "--bound-core",
+            "0.25",
+            "--out",
+            str(tmp_path),
+            "--no-progress",
+        ]
+    )
     assert rc == 0
     runs = json.loads((tmp_path / "convergence.json").read_text())["runs"]
     assert [p["time_step"] for p in runs] == pytest.approx([0.15, 0.15])

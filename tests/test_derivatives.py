@@ -52,16 +52,24 @@ def zero_incidence():
 @pytest.fixture(scope="module")
 def small_tables():
     """Attached Eq. (1) tables on 4 rows, sigma 3, 6, 9 deg x psi 0, 5 deg (24 runs)."""
-    return aero.build_tables(vlm.delta_wing(rows=SMALL_ROWS), DEG([3.0, 6.0, 9.0]), DEG([0.0, 5.0]),
-                             aero.SerialExecutor(), separation=False, progress=False)
+    return aero.build_tables(
+        vlm.delta_wing(rows=SMALL_ROWS),
+        DEG([3.0, 6.0, 9.0]),
+        DEG([0.0, 5.0]),
+        aero.SerialExecutor(),
+        separation=False,
+        progress=False,
+    )
 
 
 @pytest.fixture(scope="module")
 def at_six_degrees(small_tables):
     """Both routes at sigma = 6 deg (an interior node of the tables), beta = 0, the same lattice."""
     wing = vlm.delta_wing(rows=SMALL_ROWS)
-    return (fs.derivatives_from_vlm(wing, DEG(6.0), separation=False),
-            fs.derivatives_from_model(small_tables, DEG(6.0)))
+    return (
+        fs.derivatives_from_vlm(wing, DEG(6.0), separation=False),
+        fs.derivatives_from_model(small_tables, DEG(6.0)),
+    )
 
 
 # ---------------------------------------------------------------------------- the VLM route
@@ -140,8 +148,16 @@ def test_stability_axes_follow_alpha_and_rotate_the_rates():
     def stab(x):
         cx, cy, cn, cl, cm, cn_ = body(x)
         a = x[0]
-        return np.array([cn * math.cos(a) + cx * math.sin(a), cn * math.sin(a) - cx * math.cos(a), cy,
-                         cl * math.cos(a) + cn_ * math.sin(a), cm, -cl * math.sin(a) + cn_ * math.cos(a)])
+        return np.array(
+            [
+                cn * math.cos(a) + cx * math.sin(a),
+                cn * math.sin(a) - cx * math.cos(a),
+                cy,
+                cl * math.cos(a) + cn_ * math.sin(a),
+                cm,
+                -cl * math.sin(a) + cn_ * math.cos(a),
+            ]
+        )
 
     cs, js = stability_axes(c0, jac, alpha)
     x0 = np.array([alpha, 0, 0, 0, 0])
@@ -180,8 +196,9 @@ def test_bad_input_names_the_value():
     with pytest.raises(TypeError, match="wing must be a vlm.Wing"):
         fs.derivatives_from_vlm("delta", DEG(5.0))
     with pytest.raises(ValueError, match="scaling"):
-        fs.StabilityDerivatives("vlm", 0.0, 0.0, 0.0, 0.0, 0.5, 0.25, 0.5, 1.0, dict.fromkeys(vlm.COEFFICIENTS, 0.0),
-                                np.zeros((6, 5))).matrix(scaling="datcom")
+        fs.StabilityDerivatives(
+            "vlm", 0.0, 0.0, 0.0, 0.0, 0.5, 0.25, 0.5, 1.0, dict.fromkeys(vlm.COEFFICIENTS, 0.0), np.zeros((6, 5))
+        ).matrix(scaling="datcom")
 
 
 # ---------------------------------------------------------------------------- the tables route
@@ -277,17 +294,38 @@ def _run(args, capsys):
 
 
 def test_command_prints_the_table_with_its_reference_and_scalings(capsys):
-    code, out, err = _run(["derivatives", "--sigma-deg", "20", "--rows", SMALL_ROWS, "--attached", "--no-progress"],
-                          capsys)
+    code, out, err = _run(
+        ["derivatives", "--sigma-deg", "20", "--rows", SMALL_ROWS, "--attached", "--no-progress"], capsys
+    )
     assert code == 0, err
-    for text in ("sigma = 20 deg, beta = 0 deg", "x/c = 0.5 aft of the apex", "b = 0.5 m", "c = 1 m",
-                 "p per p b/2V, q per q c/2V, r per r b/2V", "coefficients (stability axes)",
-                 "coefficients (body axes)", "attached flow", "neutral point"):
+    for text in (
+        "sigma = 20 deg, beta = 0 deg",
+        "x/c = 0.5 aft of the apex",
+        "b = 0.5 m",
+        "c = 1 m",
+        "p per p b/2V, q per q c/2V, r per r b/2V",
+        "coefficients (stability axes)",
+        "coefficients (body axes)",
+        "attached flow",
+        "neutral point",
+    ):
         assert text in out, text
     for row in ("CL", "CD", "Cl'", "Cn'", "CX", "CN"):
         assert f"\n{row} " in out, row
-    code, out, err = _run(["derivatives", "--sigma-deg", "20", "--rows", SMALL_ROWS, "--attached", "--no-progress",
-                           "--scaling", "project"], capsys)
+    code, out, err = _run(
+        [
+            "derivatives",
+            "--sigma-deg",
+            "20",
+            "--rows",
+            SMALL_ROWS,
+            "--attached",
+            "--no-progress",
+            "--scaling",
+            "project",
+        ],
+        capsys,
+    )
     assert code == 0 and "q per q b/2V" in out
 
 
@@ -313,19 +351,24 @@ def test_command_json_matches_the_api(small_tables, tmp_path, capsys):
     data = json.loads(out)
     assert data["source"] == "tables" and data["settings"]["tables"]["sigma_deg"] == pytest.approx([3.0, 6.0, 9.0])
     assert data["derivatives"]["stability"]["avl"] == fs.derivatives_from_model(small_tables, DEG(6.0)).derivatives()
-    code, out, err = _run(["derivatives", "--sigma-deg", "6", "--source", "tables", "--tables", path, "--aircraft",
-                           "--no-progress"], capsys)
+    code, out, err = _run(
+        ["derivatives", "--sigma-deg", "6", "--source", "tables", "--tables", path, "--aircraft", "--no-progress"],
+        capsys,
+    )
     assert code == 0, err
     assert "increments included" in out and f"x/c = {fs.default_aircraft().cg:g} aft of the apex" in out
 
 
-@pytest.mark.parametrize(("args", "message"), [
-    (["--sigma-deg", "5", "--beta-deg", "10"], "needs |sigma| >= |beta|"),
-    (["--sigma-deg", "95"], "--sigma-deg must be a finite angle in (-90, 90) deg"),
-    (["--sigma-deg", "5", "--tables", "x.npz"], "belong to --source tables"),
-    (["--sigma-deg", "5", "--source", "tables", "--cg", "0.5"], "--cg needs --aircraft"),
-    (["--sigma-deg", "5", "--rows", "0"], "--rows must be >= 1"),
-])
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--sigma-deg", "5", "--beta-deg", "10"], "needs |sigma| >= |beta|"),
+        (["--sigma-deg", "95"], "--sigma-deg must be a finite angle in (-90, 90) deg"),
+        (["--sigma-deg", "5", "--tables", "x.npz"], "belong to --source tables"),
+        (["--sigma-deg", "5", "--source", "tables", "--cg", "0.5"], "--cg needs --aircraft"),
+        (["--sigma-deg", "5", "--rows", "0"], "--rows must be >= 1"),
+    ],
+)
 def test_command_bad_input_exits_2(args, message, capsys):
     code, out, err = _run(["derivatives", *args, "--no-progress"], capsys)
     assert code == cli.BAD_INPUT and message in err, err

@@ -23,7 +23,9 @@ def test_the_default_options_resolve_to_one_row_chord_per_step_and_half_of_it_fo
 def test_a_shed_core_grows_as_a_diffusing_vortex_to_the_full_core():
     """r^2 grows linearly with age (Lamb-Oseen) from shed_core x core to core over core_growth
     chords, then stays."""
-    grid = vlm.Discretisation.resolve(vlm.delta_wing(rows=10), vlm.SolverOptions(scheme=vlm.NumericalScheme(shed_core=0.25, core_growth=1.0)))
+    grid = vlm.Discretisation.resolve(
+        vlm.delta_wing(rows=10), vlm.SolverOptions(scheme=vlm.NumericalScheme(shed_core=0.25, core_growth=1.0))
+    )
     r = grid.core_at_age(np.arange(15))
     r0, r1 = 0.25 * grid.core_radius, grid.core_radius
     np.testing.assert_allclose(r[:11] ** 2, r0**2 + (r1**2 - r0**2) * np.arange(11) / 10, rtol=1e-13)
@@ -36,12 +38,22 @@ def test_the_solver_simulate_and_the_planner_count_alike():
     grid = vlm.Discretisation.resolve(wing, options)
     solver = vlm.UnsteadyVLM(wing, options=options, reference_speed=2.0)
     assert solver.discretisation == grid
-    assert (solver.max_rows, solver.rollup_rows, solver.core_radius) == (grid.kept_rows, grid.rollup_rows,
-                                                                         grid.core_radius)
+    assert (solver.max_rows, solver.rollup_rows, solver.core_radius) == (
+        grid.kept_rows,
+        grid.rollup_rows,
+        grid.core_radius,
+    )
     assert solver.dt_nominal == grid.dt(2.0)
     run = vlm.simulate(wing, vlm.Steady(np.radians(10.0)), travel=1.5, options=options)
     assert run.travel.size == grid.steps(1.5) == 10
-    planned = aero.characteristic.CharacteristicRun(kind="steady", index=(0, 0), sigma0=0.0, psi0=0.0,
-                                                    motion=vlm.Steady(0.0), travel=1.5, steady_tolerance=1e-4,
-                                                    max_travel=30.0)
+    planned = aero.characteristic.CharacteristicRun(
+        kind="steady",
+        index=(0, 0),
+        sigma0=0.0,
+        psi0=0.0,
+        motion=vlm.Steady(0.0),
+        travel=1.5,
+        steady_tolerance=1e-4,
+        max_travel=30.0,
+    )
     assert planned.expected_steps(wing, options) == grid.steps(1.5)

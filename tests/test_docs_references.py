@@ -8,8 +8,12 @@ import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-SOURCES = [p for d in ("vlm", "aero", "flightsim", "scenarios", "tests", "benchmarks", "docs") for p in (ROOT / d).rglob("*")
-           if p.suffix in (".py", ".md")] + [ROOT / "README.md"]
+SOURCES = [
+    p
+    for d in ("vlm", "aero", "flightsim", "scenarios", "tests", "benchmarks", "docs")
+    for p in (ROOT / d).rglob("*")
+    if p.suffix in (".py", ".md")
+] + [ROOT / "README.md"]
 CITATION = re.compile(r"docs/(\w+)\.md[\"']?,\s*[\"']([^\"']+)[\"']")
 LINK = re.compile(r"\]\(((?!https?:)[^)#\s]*)(?:#([^)\s]+))?\)")
 

@@ -50,9 +50,15 @@ def test_tables_csv_is_tidy_with_units_and_reads_back_exactly(tmp_path, tables):
 
 def test_tables_csv_metadata_comments_round_trip_and_numpy_skips_them(tmp_path):
     tables = random_tables(seed=4, wing=vlm.delta_wing(rows=3))
-    tables = aero.Tables(tables.sigma, tables.psi, **{t: tables.term(t) for t in aero.TERMS}, wing=tables.wing,
-                         moment_reference=0.55, settings={"separation": False, "dt": 0.05, "note": "a # and a \n"},
-                         version="test-1")
+    tables = aero.Tables(
+        tables.sigma,
+        tables.psi,
+        **{t: tables.term(t) for t in aero.TERMS},
+        wing=tables.wing,
+        moment_reference=0.55,
+        settings={"separation": False, "dt": 0.05, "note": "a # and a \n"},
+        version="test-1",
+    )
     path = tmp_path / "tables.csv"
     export.tables_to_csv(tables, path)
     lines = path.read_text().splitlines()
@@ -141,8 +147,13 @@ def test_tables_mat_reader_refuses_a_foreign_file(tmp_path):
 def test_trajectory_mat_round_trip_matches_the_csv_columns(tmp_path, tables):
     aircraft = fs.default_aircraft()
     rig = fs.free_to_roll(aircraft, np.radians(25.0), 15.0)
-    tr = fs.simulate(rig, fs.TableAero(tables, aircraft), rig.initial_state(np.radians(3)), 0.1,
-                     options=fs.IntegrationOptions(dt=0.01))
+    tr = fs.simulate(
+        rig,
+        fs.TableAero(tables, aircraft),
+        rig.initial_state(np.radians(3)),
+        0.1,
+        options=fs.IntegrationOptions(dt=0.01),
+    )
     path = tmp_path / "run.mat"
     export.trajectory_to_mat(tr, path)
     d = scipy.io.loadmat(path)

@@ -22,7 +22,14 @@ from aero.characteristic import (
     plan_oscillation,
     plan_runs,
 )
-from aero.extraction import coning_fit, cycle_terms, extract_terms, fourier_integrals, grid_derivative, oscillation_terms
+from aero.extraction import (
+    coning_fit,
+    cycle_terms,
+    extract_terms,
+    fourier_integrals,
+    grid_derivative,
+    oscillation_terms,
+)
 from aero.tables import PARITY, TERMS
 
 WING = vlm.delta_wing(rows=vlm.PAPER_ROWS)  # the paper's lattice: U dt = c / 5
@@ -33,8 +40,7 @@ finite = st.floats(-10.0, 10.0, allow_nan=False, allow_infinity=False)
 
 # ---------------------------------------------------------------------------- Fourier
 @settings(max_examples=60, deadline=None)
-@given(n=st.integers(4, 120), mean=finite, a=finite, b=finite, offset=st.floats(-50.0, 50.0),
-       h2=finite, h3=finite)
+@given(n=st.integers(4, 120), mean=finite, a=finite, b=finite, offset=st.floats(-50.0, 50.0), h2=finite, h3=finite)
 def test_fourier_integrals_recover_mean_in_phase_and_out_of_phase_parts_exactly(n, mean, a, b, offset, h2, h3):
     """N uniform samples over exactly one period integrate harmonics up to N - 2 exactly, so
     m + a sin + b cos plus second and third harmonics (when N allows) give back m, a, b to
@@ -124,22 +130,25 @@ def test_default_transient_depends_on_separation():
 
 
 # ---------------------------------------------------------------------------- settings checks
-@pytest.mark.parametrize("kwargs, match", [
-    ({"pitch_amplitude": math.radians(2.0)}, "pitch_amplitude .*below the paper's 2 deg"),
-    ({"roll_amplitude": 1.0}, "roll_amplitude .*degrees given"),
-    ({"pitch_amplitude": 0.0}, "pitch_amplitude"),
-    ({"coning_rates": (0.0,)}, "coning_rates"),
-    ({"coning_rates": (-0.05,)}, "coning_rates"),
-    ({"coning_rates": ()}, "coning_rates .*empty"),
-    ({"coning_rates": (0.05, 0.05)}, "distinct"),
-    ({"coning_rates": (0.8,)}, "coning_rates"),
-    ({"pitch_frequency": 0.0}, "pitch_frequency"),
-    ({"roll_frequency": -0.2}, "roll_frequency"),
-    ({"transient": -1.0}, "transient"),
-    ({"cycles": 1}, "cycles"),
-    ({"steady_tolerance": 0.0}, "steady_tolerance"),
-    ({"max_travel": float("nan")}, "max_travel"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"pitch_amplitude": math.radians(2.0)}, "pitch_amplitude .*below the paper's 2 deg"),
+        ({"roll_amplitude": 1.0}, "roll_amplitude .*degrees given"),
+        ({"pitch_amplitude": 0.0}, "pitch_amplitude"),
+        ({"coning_rates": (0.0,)}, "coning_rates"),
+        ({"coning_rates": (-0.05,)}, "coning_rates"),
+        ({"coning_rates": ()}, "coning_rates .*empty"),
+        ({"coning_rates": (0.05, 0.05)}, "distinct"),
+        ({"coning_rates": (0.8,)}, "coning_rates"),
+        ({"pitch_frequency": 0.0}, "pitch_frequency"),
+        ({"roll_frequency": -0.2}, "roll_frequency"),
+        ({"transient": -1.0}, "transient"),
+        ({"cycles": 1}, "cycles"),
+        ({"steady_tolerance": 0.0}, "steady_tolerance"),
+        ({"max_travel": float("nan")}, "max_travel"),
+    ],
+)
 def test_bad_motion_parameters_raise_value_error_naming_them(kwargs, match):
     with pytest.raises(ValueError, match=match):
         CharacteristicMotions(**kwargs)
@@ -211,8 +220,9 @@ def test_grid_derivative_is_exact_for_linear_data_and_mirrors_psi():
     assert np.all(np.isnan(grid_derivative(lin[:1], sigma[:1], 0)))
     # a psi grid without 0 is mirrored too: (-10, -5, 5, 10) deg
     psi2 = np.radians([5.0, 10.0])
-    np.testing.assert_allclose(grid_derivative(-0.7 * psi2[None, :] + 0 * sigma[:, None], psi2, 1, parity=-1), -0.7,
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        grid_derivative(-0.7 * psi2[None, :] + 0 * sigma[:, None], psi2, 1, parity=-1), -0.7, rtol=1e-12
+    )
 
 
 # ---------------------------------------------------------------------------- assembly

@@ -43,14 +43,27 @@ def bare(cg=0.6, density=1.225):
 
 
 #: A motion inside the paper's grid and rates: pitch and roll oscillations on slow coning.
-MOTION = vlm.CombinedMotion(sigma0=np.radians(25), sigma1=np.radians(3), omega1=4.0, psi0=np.radians(2),
-                            psi1=np.radians(5), omega2=6.0, omega3=1.5)
+MOTION = vlm.CombinedMotion(
+    sigma0=np.radians(25),
+    sigma1=np.radians(3),
+    omega1=4.0,
+    psi0=np.radians(2),
+    psi1=np.radians(5),
+    omega2=6.0,
+    omega3=1.5,
+)
 
 
 # ---------------------------------------------------------------------------- rate mapping
 @settings(deadline=None, max_examples=150)
-@given(st.floats(0.05, 1.5), st.floats(-3.1, 3.1), st.floats(-20, 20), st.floats(-20, 20), st.floats(-20, 20),
-       st.floats(1.0, 100.0))
+@given(
+    st.floats(0.05, 1.5),
+    st.floats(-3.1, 3.1),
+    st.floats(-20, 20),
+    st.floats(-20, 20),
+    st.floats(-20, 20),
+    st.floats(1.0, 100.0),
+)
 def test_rate_mapping_round_trips(sigma, psi, sigma_dot, psi_dot, phi_dot, speed):
     """Body rates built with vlm.kinematics.body_rates from (sigma, psi, rates) come back
     through flightsim.airdata (the one definition) as the same angles and rates b/2U."""
@@ -67,12 +80,15 @@ def test_rate_mapping_round_trips(sigma, psi, sigma_dot, psi_dot, phi_dot, speed
     assert got["psi_dot"] == pytest.approx(psi_dot * scale, abs=tol)
 
 
-@pytest.mark.parametrize("motion", [
-    MOTION,
-    vlm.Coning(np.radians(30), np.radians(-8), rate=3.0),
-    vlm.PitchOscillation(np.radians(20), np.radians(10), np.radians(2), omega=8.0),
-    vlm.RollOscillation(np.radians(25), 0.0, np.radians(20), omega=5.0),
-])
+@pytest.mark.parametrize(
+    "motion",
+    [
+        MOTION,
+        vlm.Coning(np.radians(30), np.radians(-8), rate=3.0),
+        vlm.PitchOscillation(np.radians(20), np.radians(10), np.radians(2), omega=8.0),
+        vlm.RollOscillation(np.radians(25), 0.0, np.radians(20), omega=5.0),
+    ],
+)
 def test_rate_mapping_round_trips_along_vlm_motions(motion):
     """Along whole vlm motions (the prescribed motions the VLM and the tables use)."""
     t = np.linspace(0.0, 3.0, 61)
@@ -109,8 +125,9 @@ def test_signed_sigma_for_tables_below_zero():
     got = fs.airdata(v_b, w_b, SPAN, signed=True)
     scale = SPAN / (2 * SPEED)
     np.testing.assert_allclose([got["sigma"], got["psi"]], [sigma, psi], atol=1e-13)
-    np.testing.assert_allclose([got["sigma_dot"], got["psi_dot"], got["phi_dot"]],
-                               np.array([0.4, -0.3, 0.2]) * scale, atol=1e-12)
+    np.testing.assert_allclose(
+        [got["sigma_dot"], got["psi_dot"], got["phi_dot"]], np.array([0.4, -0.3, 0.2]) * scale, atol=1e-12
+    )
     unsigned = fs.airdata(v_b, w_b, SPAN)
     assert unsigned["sigma"] == pytest.approx(-sigma) and abs(unsigned["psi"]) > np.pi / 2
     tables = random_tables(sigma_deg=(-10.0, 0.0, 10.0))
@@ -186,8 +203,9 @@ def test_coupled_block_with_an_offset_centre_of_mass_agrees_to_round_off():
     # about the centre of mass Cm moves by (h_cg - h_ref) CN (docs/conventions.md section 5);
     # the totals are on the centre of mass's airspeed, which differs by omega x r
     ratio = (tr.airdata["airspeed"] / np.linalg.norm(tr.v_cg_b, axis=1)) ** 2
-    np.testing.assert_allclose(tr.coefficients["Cm"], ratio * (ref.coefficients["Cm"] + 0.12 * ref.coefficients["CN"]),
-                               rtol=1e-8, atol=1e-11)
+    np.testing.assert_allclose(
+        tr.coefficients["Cm"], ratio * (ref.coefficients["Cm"] + 0.12 * ref.coefficients["CN"]), rtol=1e-8, atol=1e-11
+    )
 
 
 def test_coupled_block_never_reruns_a_step():
@@ -218,4 +236,6 @@ def test_table_block_pickles_for_executors(model):
     blk = fs.TableAero(model, default_aircraft())
     v, w = body_velocity(SPEED, np.radians(24), np.radians(3)), [0.2, -0.1, 0.05]
     again = pickle.loads(pickle.dumps(blk))
-    np.testing.assert_array_equal(again.loads(0.0, v, w, [0.1, 0.0]).moment_b, blk.loads(0.0, v, w, [0.1, 0.0]).moment_b)
+    np.testing.assert_array_equal(
+        again.loads(0.0, v, w, [0.1, 0.0]).moment_b, blk.loads(0.0, v, w, [0.1, 0.0]).moment_b
+    )

@@ -73,7 +73,9 @@ def test_default_aircraft_of_another_aspect_ratio_scales_as_documented():
     ac = default_aircraft(a)
     b = a / 2
     assert (ac.span, ac.area) == (pytest.approx(b), pytest.approx(b / 2))
-    assert ac.mass == pytest.approx(default_aircraft().mass * (b / 2) / 0.25) and ac.cg == pytest.approx(0.57, abs=1e-12)
+    assert ac.mass == pytest.approx(default_aircraft().mass * (b / 2) / 0.25) and ac.cg == pytest.approx(
+        0.57, abs=1e-12
+    )
     assert ac.inertia[0, 0] == pytest.approx(0.8 * (b / 2) * b * b / 24)
     base = default_aircraft()
     assert ac.increments["Cn_beta"] == pytest.approx(base.increments["Cn_beta"] * 0.5 / b)
@@ -97,34 +99,40 @@ def test_example_file_is_the_default_aircraft_and_toml_round_trips(tmp_path):
     np.testing.assert_array_equal(back.inertia, ac.inertia)
 
 
-@pytest.mark.parametrize("changes, match", [
-    ({"mass": -0.25}, r"mass must be a finite number in \(0, inf\) \(kg\)"),
-    ({"mass": float("nan")}, "mass must be a finite number"),
-    ({"inertia": np.diag([1.0, 1.0, -1.0])}, "not positive definite"),
-    ({"inertia": np.diag([1.0, 1.0, 3.0])}, "triangle inequality"),
-    ({"inertia": [[1.0, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.5]]}, "symmetric"),
-    ({"inertia": np.eye(2)}, "3 x 3"),
-    ({"span": 0.0}, r"span must be a finite number in \(0, inf\) \(m\)"),
-    ({"density": -1.0}, "density"),
-    ({"increments": {"Cn_betta": 0.1}}, r"unknown increment 'Cn_betta' \(did you mean 'Cn_beta'\?\)"),
-    ({"increments": {"CD0": -0.01}}, "CD0"),
-    ({"controls": {"delta_e": {"Cmq": -0.1}}}, "unknown coefficient of control 'delta_e' 'Cmq'"),
-    ({"controls": {"delta e": {"Cm": -0.1}}}, "identifiers"),
-])
+@pytest.mark.parametrize(
+    "changes, match",
+    [
+        ({"mass": -0.25}, r"mass must be a finite number in \(0, inf\) \(kg\)"),
+        ({"mass": float("nan")}, "mass must be a finite number"),
+        ({"inertia": np.diag([1.0, 1.0, -1.0])}, "not positive definite"),
+        ({"inertia": np.diag([1.0, 1.0, 3.0])}, "triangle inequality"),
+        ({"inertia": [[1.0, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.5]]}, "symmetric"),
+        ({"inertia": np.eye(2)}, "3 x 3"),
+        ({"span": 0.0}, r"span must be a finite number in \(0, inf\) \(m\)"),
+        ({"density": -1.0}, "density"),
+        ({"increments": {"Cn_betta": 0.1}}, r"unknown increment 'Cn_betta' \(did you mean 'Cn_beta'\?\)"),
+        ({"increments": {"CD0": -0.01}}, "CD0"),
+        ({"controls": {"delta_e": {"Cmq": -0.1}}}, "unknown coefficient of control 'delta_e' 'Cmq'"),
+        ({"controls": {"delta e": {"Cm": -0.1}}}, "identifiers"),
+    ],
+)
 def test_non_physical_or_unknown_data_is_refused(changes, match):
     with pytest.raises(ValueError, match=match):
         default_aircraft().replace(**changes)
 
 
-@pytest.mark.parametrize("edit, error, match", [
-    (lambda d: d.update(mas_kg=1.0), ValueError, r"unknown key 'mas_kg' \(did you mean 'mass_kg'\?\)"),
-    (lambda d: d.pop("mass_kg"), ValueError, r"missing required key\(s\) \['mass_kg'\]"),
-    (lambda d: d.update(mass_kg="heavy"), TypeError, "mass must be a finite number"),
-    (lambda d: d["inertia_kg_m2"].update(Ixz_kg=0.0), ValueError, "unknown inertia component 'Ixz_kg'"),
-    (lambda d: d["inertia_kg_m2"].pop("Iyy"), ValueError, r"inertia_kg_m2 needs \['Iyy'\]"),
-    (lambda d: d["inertia_kg_m2"].update(Izz=1.0), ValueError, "triangle inequality"),
-    (lambda d: d.update(increments=3), TypeError, r"\[increments\] must be a table"),
-])
+@pytest.mark.parametrize(
+    "edit, error, match",
+    [
+        (lambda d: d.update(mas_kg=1.0), ValueError, r"unknown key 'mas_kg' \(did you mean 'mass_kg'\?\)"),
+        (lambda d: d.pop("mass_kg"), ValueError, r"missing required key\(s\) \['mass_kg'\]"),
+        (lambda d: d.update(mass_kg="heavy"), TypeError, "mass must be a finite number"),
+        (lambda d: d["inertia_kg_m2"].update(Ixz_kg=0.0), ValueError, "unknown inertia component 'Ixz_kg'"),
+        (lambda d: d["inertia_kg_m2"].pop("Iyy"), ValueError, r"inertia_kg_m2 needs \['Iyy'\]"),
+        (lambda d: d["inertia_kg_m2"].update(Izz=1.0), ValueError, "triangle inequality"),
+        (lambda d: d.update(increments=3), TypeError, r"\[increments\] must be a table"),
+    ],
+)
 def test_toml_errors_name_the_key_and_the_file(tmp_path, edit, error, match):
     import tomllib
 
@@ -141,7 +149,7 @@ def test_a_file_that_is_not_toml_is_refused(tmp_path):
     path.write_text("mass_kg = = 1\n")
     with pytest.raises(ValueError, match="not valid TOML"):
         fs.Aircraft.from_toml(path)
-    path.write_bytes(b"name = \"\xff\xfe\"\n")  # not UTF-8
+    path.write_bytes(b'name = "\xff\xfe"\n')  # not UTF-8
     with pytest.raises(ValueError, match="bad.toml: not valid TOML"):
         fs.Aircraft.from_toml(path)
 
@@ -156,8 +164,14 @@ def increments_only(aircraft, v_b, omega_b=(0.0, 0.0, 0.0), u=None):
     force, moment, coef = (np.asarray(a).ravel() for a in fun(v_b, omega_b, u))
     speed = np.linalg.norm(v_b)
     qs = 0.5 * aircraft.density * speed**2 * aircraft.area
-    total = {"CX": force[0] / qs, "CY": force[1] / qs, "CN": -force[2] / qs, "Cl": moment[0] / (qs * aircraft.span),
-             "Cm": moment[1] / (qs * aircraft.chord), "Cn": moment[2] / (qs * aircraft.span)}
+    total = {
+        "CX": force[0] / qs,
+        "CY": force[1] / qs,
+        "CN": -force[2] / qs,
+        "Cl": moment[0] / (qs * aircraft.span),
+        "Cm": moment[1] / (qs * aircraft.chord),
+        "Cn": moment[2] / (qs * aircraft.span),
+    }
     return force, moment, total, dict(zip(vlm.COEFFICIENTS, coef))
 
 

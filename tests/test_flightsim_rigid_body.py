@@ -112,7 +112,9 @@ def test_symmetric_body_precesses_analytically():
     omega_2 = a sin(lambda t); in space the symmetry axis cones about H at |H| / I1."""
     i1, i3, a, n = 2.0, 3.0, 0.4, 2.0
     rig, blk = vacuum(np.diag([i1, i1, i3]))
-    tr = fs.simulate(rig, blk, state(omega_b=(a, 0.0, n)), 6.0, options=fs.IntegrationOptions(rtol=1e-11, atol=1e-12, dt=0.05))
+    tr = fs.simulate(
+        rig, blk, state(omega_b=(a, 0.0, n)), 6.0, options=fs.IntegrationOptions(rtol=1e-11, atol=1e-12, dt=0.05)
+    )
     t, w = tr.time, tr.states[:, rb.RATES]
     lam = (i3 - i1) * n / i1
     np.testing.assert_allclose(w[:, 0], a * np.cos(lam * t), atol=1e-8)
@@ -146,8 +148,13 @@ def test_flight_in_vacuum_is_a_parabola():
 def test_quaternion_stays_unit_with_fixed_steps():
     """The norm stabilisation keeps |q| = 1 under compiled RK4 too (long run, coarse step)."""
     rig, blk = vacuum(fs.inertia_tensor(1.0, 2.0, 2.5, Ixz=0.2))
-    tr = fs.simulate(rig, blk, state(omega_b=(3.0, 1.0, -2.0)), 20.0,
-                     options=fs.IntegrationOptions(method="rk4", dt=0.01, compiled=False))
+    tr = fs.simulate(
+        rig,
+        blk,
+        state(omega_b=(3.0, 1.0, -2.0)),
+        20.0,
+        options=fs.IntegrationOptions(method="rk4", dt=0.01, compiled=False),
+    )
     assert tr.success
     assert np.max(np.abs(np.linalg.norm(tr.states[:, rb.QUATERNION], axis=1) - 1.0)) < 1e-9
 

@@ -31,8 +31,14 @@ SCALE = 0.5 / (2 * SPEED)  # b / 2U
 @pytest.fixture(scope="module")
 def tables():
     """Attached-flow tables of the 3-row lattice on the paper's grid (the issue's quick build)."""
-    return aero.build_tables(WING, np.radians([20.0, 25.0, 30.0]), np.radians([0.0, 5.0, 10.0]),
-                             aero.SerialExecutor(), separation=False, progress=False)
+    return aero.build_tables(
+        WING,
+        np.radians([20.0, 25.0, 30.0]),
+        np.radians([0.0, 5.0, 10.0]),
+        aero.SerialExecutor(),
+        separation=False,
+        progress=False,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -50,8 +56,9 @@ def test_free_to_roll_changes_psi_at_fixed_sigma(table_block, aircraft):
     """Rolling about x_B, the last axis of the aerodynamic sequence, only changes psi:
     sigma stays the sting angle, psi = psi0 + phi_r, psi_dot = p, sigma_dot = phi_dot = 0."""
     rig = fs.free_to_roll(aircraft, SIGMA, SPEED, psi0=np.radians(2))
-    tr = fs.simulate(rig, table_block, rig.initial_state(np.radians(4), 0.5), 0.3,
-                     options=fs.IntegrationOptions(dt=0.01))
+    tr = fs.simulate(
+        rig, table_block, rig.initial_state(np.radians(4), 0.5), 0.3, options=fs.IntegrationOptions(dt=0.01)
+    )
     assert tr.success, tr.message
     np.testing.assert_allclose(tr.sigma, SIGMA, atol=1e-14)
     np.testing.assert_allclose(tr.psi, np.radians(2) + tr.state("phi_r"), atol=1e-14)
@@ -66,8 +73,9 @@ def test_free_to_pitch_changes_sigma(table_block, aircraft):
     sigma = sigma0 + theta, q = sigma_dot.  About another pivot the reference point also
     plunges, w by -q d (d: how far the reference lies ahead of the pivot), and sigma is that point's."""
     rig = fs.free_to_pitch(aircraft, SIGMA, SPEED, pivot=table_block.moment_reference)
-    tr = fs.simulate(rig, table_block, rig.initial_state(np.radians(2), 0.0), 0.03,
-                     options=fs.IntegrationOptions(dt=0.002))
+    tr = fs.simulate(
+        rig, table_block, rig.initial_state(np.radians(2), 0.0), 0.03, options=fs.IntegrationOptions(dt=0.002)
+    )
     assert tr.success, tr.message
     np.testing.assert_allclose(tr.sigma, SIGMA + tr.state("theta_r"), atol=1e-13)
     np.testing.assert_allclose(tr.psi, 0.0, atol=1e-15)
@@ -76,7 +84,9 @@ def test_free_to_pitch_changes_sigma(table_block, aircraft):
     assert rig.inertia == pytest.approx(aircraft.inertia[1, 1] + m_d2)  # parallel axes
     x_cp = fs.centre_of_pressure(table_block.model, SIGMA)
     rig = fs.free_to_pitch(aircraft, SIGMA, SPEED, pivot=x_cp)
-    tr = fs.simulate(rig, table_block, rig.initial_state(np.radians(2), 0.2), 0.2, options=fs.IntegrationOptions(dt=0.01))
+    tr = fs.simulate(
+        rig, table_block, rig.initial_state(np.radians(2), 0.2), 0.2, options=fs.IntegrationOptions(dt=0.01)
+    )
     assert tr.success, tr.message
     angle, d = SIGMA + tr.state("theta_r"), (x_cp - 0.5) * aircraft.chord
     expected = np.arctan2(SPEED * np.sin(angle) - tr.state("q") * d, SPEED * np.cos(angle))
@@ -91,7 +101,10 @@ def test_free_to_roll_is_deterministic_and_the_integrators_agree(tables, aircraf
     system = fs.FlightSystem(rig, fs.TableAero(tables, aircraft))
     x0 = rig.initial_state(np.radians(5), 0.0)
     opts = fs.IntegrationOptions(dt=0.002)
-    a, b = fs.simulate(system, x0=x0, duration=0.6, options=opts), fs.simulate(system, x0=x0, duration=0.6, options=opts)
+    a, b = (
+        fs.simulate(system, x0=x0, duration=0.6, options=opts),
+        fs.simulate(system, x0=x0, duration=0.6, options=opts),
+    )
     np.testing.assert_array_equal(a.states, b.states)
     np.testing.assert_array_equal(a.coefficients["Cl"], b.coefficients["Cl"])
     vm = fs.simulate(system, x0=x0, duration=0.6, options=fs.IntegrationOptions(method="rk4", dt=0.002, compiled=False))
@@ -152,8 +165,14 @@ def test_ground_contact_and_divergence_are_terminal_events():
     tr = fs.simulate(rig, blk, x0, 5.0, limits=fs.Limits(speed_range=(0.5, 1.5)))
     assert tr.event == "divergence" and "airspeed" in tr.message
     assert np.linalg.norm(tr.v_cg_b[-1]) == pytest.approx(7.5, rel=1e-6)
-    tr = fs.simulate(rig, blk, x0, 5.0, limits=fs.Limits(speed_range=(0.5, 1.5)),
-                     options=fs.IntegrationOptions(method="rk4", dt=0.01, compiled=False))
+    tr = fs.simulate(
+        rig,
+        blk,
+        x0,
+        5.0,
+        limits=fs.Limits(speed_range=(0.5, 1.5)),
+        options=fs.IntegrationOptions(method="rk4", dt=0.01, compiled=False),
+    )
     assert tr.event == "divergence" and tr.status == 1
 
 
@@ -187,8 +206,11 @@ def test_coupling_schemes_converge_at_their_order(table_block, aircraft):
     x0 = rig.initial_state(np.radians(5), 0.0)
     exact = fs.simulate(rig, table_block, x0, 0.2, options=fs.IntegrationOptions(rtol=1e-12, atol=1e-13))
     orders = {}
-    for name, coupling in (("explicit 1", fs.CouplingOptions()), ("explicit 0", fs.CouplingOptions(extrapolation=0)),
-                           ("iterated", fs.CouplingOptions(scheme="iterated", tolerance=1e-12))):
+    for name, coupling in (
+        ("explicit 1", fs.CouplingOptions()),
+        ("explicit 0", fs.CouplingOptions(extrapolation=0)),
+        ("iterated", fs.CouplingOptions(scheme="iterated", tolerance=1e-12)),
+    ):
         errors = []
         for h in (2e-3, 1e-3):
             tr = fs.simulate(rig, MemorylessStepped(table_block, h), x0, 0.2, coupling=coupling)
@@ -242,8 +264,20 @@ def test_trajectory_csv_names_units_and_reads_back(tmp_path, table_block, aircra
     with open(path) as fh:
         rows = list(csv.reader(fh))
     header = rows[0]
-    for name in ("t [s]", "phi_r [rad]", "p [rad/s]", "delta_e [rad]", "sigma [rad]", "psi_dot [rate b/2U]",
-                 "airspeed [m/s]", "alpha [rad]", "beta [rad]", "moment_x_b [N m]", "Cl [1]", "Cm_wing [1]"):
+    for name in (
+        "t [s]",
+        "phi_r [rad]",
+        "p [rad/s]",
+        "delta_e [rad]",
+        "sigma [rad]",
+        "psi_dot [rate b/2U]",
+        "airspeed [m/s]",
+        "alpha [rad]",
+        "beta [rad]",
+        "moment_x_b [N m]",
+        "Cl [1]",
+        "Cm_wing [1]",
+    ):
         assert name in header
     data = np.array(rows[1:], dtype=float)
     assert data.shape == (len(tr), len(header))
@@ -272,8 +306,12 @@ def test_trajectory_offers_the_scipy_and_python_control_layouts(tables, aircraft
     control.TimeResponseData with the states as (labelled) states and outputs and the inputs,
     the same numbers as the trajectory's own (time, state) layout."""
     rig = fs.free_to_roll(aircraft, SIGMA, SPEED)
-    tr = fs.simulate(fs.FlightSystem(rig, fs.TableAero(tables, aircraft)), x0=rig.initial_state(np.radians(5), 0.0),
-                     duration=0.1, options=fs.IntegrationOptions(dt=0.01))
+    tr = fs.simulate(
+        fs.FlightSystem(rig, fs.TableAero(tables, aircraft)),
+        x0=rig.initial_state(np.radians(5), 0.0),
+        duration=0.1,
+        options=fs.IntegrationOptions(dt=0.01),
+    )
     assert tr.y.shape == (len(tr.state_names), len(tr)) and np.array_equal(tr.t, tr.time)
     np.testing.assert_array_equal(tr.y[:, 3], tr.states[3])
     resp = tr.to_time_response()

@@ -56,7 +56,9 @@ HAVE_JSBSIM = importlib.util.find_spec("jsbsim") is not None
 #: 1 ms builds up phase and amplitude error on the light plate's fast, growing roll
 #: oscillation within a second; code 5 (Adams-Bashforth 4) for all four keeps it inside the
 #: fly-test's tolerance.
-INTEGRATORS = {f"simulation/integrator/{a}/{b}": 5 for a in ("rate", "position") for b in ("rotational", "translational")}
+INTEGRATORS = {
+    f"simulation/integrator/{a}/{b}": 5 for a in ("rate", "position") for b in ("rotational", "translational")
+}
 
 #: The start of every JSBSim child script: the configuration from argv, an executive on its root.
 _PRELUDE = textwrap.dedent("""
@@ -95,8 +97,14 @@ _FLY = _PRELUDE + textwrap.dedent("""
 
 def _run_jsbsim(script, cfg):
     """Run a JSBSim script in a subprocess (JSBSIM_DEBUG=0); its last stdout line, parsed as JSON."""
-    r = subprocess.run([sys.executable, "-c", script, json.dumps(cfg)], capture_output=True, text=True,
-                       env=dict(os.environ, JSBSIM_DEBUG="0"), timeout=120, check=False)
+    r = subprocess.run(
+        [sys.executable, "-c", script, json.dumps(cfg)],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, JSBSIM_DEBUG="0"),
+        timeout=120,
+        check=False,
+    )
     assert r.returncode == 0, r.stderr[-3000:]
     return json.loads(r.stdout.strip().splitlines()[-1])
 
@@ -113,8 +121,14 @@ def test_export_writes_version_2_and_warns_naming_the_uncovered_range(tmp_path):
     # an envelope inside the grid gives no warning; psi < 0 is covered by the mirror parities
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        export_jsbsim(fs.default_aircraft(), tables, tmp_path, name="u", sigma_range=np.radians([21, 29]),
-                      psi_range=np.radians([-9, 9]))
+        export_jsbsim(
+            fs.default_aircraft(),
+            tables,
+            tmp_path,
+            name="u",
+            sigma_range=np.radians([21, 29]),
+            psi_range=np.radians([-9, 9]),
+        )
     assert uncovered_range(tables, np.radians([20, 30]), np.radians([-10, 10])) == []
 
 
@@ -169,7 +183,8 @@ def test_mass_inertia_and_lengths_read_back_exactly(tmp_path):
         assert value(mb, tag, "SLUG*FT2") * SLUG_FT2 == pytest.approx(v, rel=1e-12)
     exact = Decimal("0.45359237") * Decimal("9.80665")  # lbf in N (lb in kg times g0)
     assert (LBF, SLUG, SLUG_FT2, SLUG_FT3) == tuple(
-        float(x) for x in (exact, exact / Decimal("0.3048"), exact * Decimal("0.3048"), exact / Decimal("0.3048") ** 4))
+        float(x) for x in (exact, exact / Decimal("0.3048"), exact * Decimal("0.3048"), exact / Decimal("0.3048") ** 4)
+    )
     assert value(mb, "emptywt", "LBS") / JSBSIM_SLUG_TO_LB * SLUG == pytest.approx(aircraft.mass, rel=1e-12)
     cg = mb.find("location")
     assert cg.get("unit") == "IN"
@@ -204,10 +219,15 @@ def test_jsbsim_has_the_exact_mass_and_inertia_and_its_density_at_standard_altit
     densities = [1.225, 1.2, 1.1, 0.9, 0.6, 0.4, 0.3648]
     alts = [standard_altitude(rho) for rho in densities]
     assert alts[0].geometric_m == pytest.approx(0.085, abs=0.005)  # JSBSim's sea level is 1.22501 kg/m^3
-    record = ["atmosphere/rho-slugs_ft3", "position/h-sl-ft", "inertia/mass-slugs",
-              *(f"inertia/i{a}-slugs_ft2" for a in ("xx", "yy", "zz", "xy", "xz", "yz"))]
-    out = _run_jsbsim(_MASS, {"root": str(tmp_path), "model": name, "record": record,
-                              "altitudes_ft": [a.geometric_ft for a in alts]})
+    record = [
+        "atmosphere/rho-slugs_ft3",
+        "position/h-sl-ft",
+        "inertia/mass-slugs",
+        *(f"inertia/i{a}-slugs_ft2" for a in ("xx", "yy", "zz", "xy", "xz", "yz")),
+    ]
+    out = _run_jsbsim(
+        _MASS, {"root": str(tmp_path), "model": name, "record": record, "altitudes_ft": [a.geometric_ft for a in alts]}
+    )
     for rho, alt in zip(densities, alts):
         d = out[str(alt.geometric_ft)]
         assert d["position/h-sl-ft"] == pytest.approx(alt.geometric_ft, rel=1e-9, abs=1e-6)
@@ -233,7 +253,9 @@ def test_standard_altitude_inverts_the_troposphere_and_refuses_outside_it():
     alt = standard_altitude(1.1)
     assert 1.225 * (1 - 2.25577e-5 * alt.geopotential_m) ** 4.2559 == pytest.approx(1.1, rel=2e-5)
     for bad in (1.3, 0.2, 0.0, -1.0, float("nan")):
-        with pytest.raises(ValueError, match=r"density .* kg/m\^3 is outside JSBSim's standard troposphere: 0.3639.* to 1.225"):
+        with pytest.raises(
+            ValueError, match=r"density .* kg/m\^3 is outside JSBSim's standard troposphere: 0.3639.* to 1.225"
+        ):
             standard_altitude(bad)
     with pytest.raises(ValueError, match="outside the troposphere"):
         standard_density(12000.0)
@@ -271,34 +293,76 @@ def test_exported_aircraft_flies_in_jsbsim_as_flightsim_table_mode(tmp_path):
     of -0.035 on one side, fails it by more than a factor 10.
     """
     wing = vlm.delta_wing(rows=3)
-    tables = aero.build_tables(wing, np.radians([15.0, 20.0, 25.0, 30.0, 35.0]), np.radians([0.0, 5.0, 10.0, 15.0]),
-                               aero.SerialExecutor(), separation=False, progress=False)
+    tables = aero.build_tables(
+        wing,
+        np.radians([15.0, 20.0, 25.0, 30.0, 35.0]),
+        np.radians([0.0, 5.0, 10.0, 15.0]),
+        aero.SerialExecutor(),
+        separation=False,
+        progress=False,
+    )
     aircraft = fly_test_aircraft()
     sigma_range, psi_range = np.radians([15.0, 35.0]), np.radians([-15.0, 15.0])
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # the flight stays in the grid: no range warning
-        name = export_jsbsim(aircraft, tables, tmp_path / "aircraft", name="hialpha_delta",
-                             sigma_range=sigma_range, psi_range=psi_range)
+        name = export_jsbsim(
+            aircraft, tables, tmp_path / "aircraft", name="hialpha_delta", sigma_range=sigma_range, psi_range=psi_range
+        )
     sigma, psi, speed, duration, dt, every = np.radians(25.0), np.radians(2.0), 6.5, 5.0, 1e-3, 100
     euler, omega = (0.1, 0.0, 0.0), (0.3, 0.0, 0.0)
     delta_e = -0.165  # trim deflection at 25 deg (docs/flightsim.md section 3)
     v0 = speed * np.array([np.cos(sigma), np.sin(sigma) * np.sin(psi), np.sin(sigma) * np.cos(psi)])
     altitude = standard_altitude(aircraft.density)
-    ic = {"ic/h-sl-ft": altitude.geometric_ft, "ic/lat-geod-deg": 45.0, "ic/long-gc-deg": 0.0,
-          "ic/u-fps": v0[0] / FT, "ic/v-fps": v0[1] / FT, "ic/w-fps": v0[2] / FT,
-          "ic/phi-rad": euler[0], "ic/theta-rad": euler[1], "ic/psi-true-rad": euler[2],
-          "ic/p-rad_sec": omega[0], "ic/q-rad_sec": omega[1], "ic/r-rad_sec": omega[2]}
-    states = ["velocities/u-aero-fps", "velocities/v-aero-fps", "velocities/w-aero-fps",
-              "velocities/p-aero-rad_sec", "velocities/q-aero-rad_sec", "velocities/r-aero-rad_sec",
-              "attitude/phi-rad", "attitude/theta-rad", "attitude/psi-rad"]
-    record = states + ["atmosphere/rho-slugs_ft3", "position/h-sl-ft",
-                       *(f"accelerations/{a}dot-ft_sec2" for a in "uvw"), *(f"accelerations/{a}dot-rad_sec2" for a in "pqr"),
-                       "aero/hialpha/sigma-rad", "aero/hialpha/psi-rad",
-                       "forces/fbx-aero-lbs", "forces/fby-aero-lbs", "forces/fbz-aero-lbs",
-                       "moments/l-aero-lbsft", "moments/m-aero-lbsft", "moments/n-aero-lbsft"]
-    cfg = {"root": str(tmp_path), "model": name, "properties": list(JSBSIM_PROPERTIES), "dt": dt, "ic": ic,
-           "set": {"hialpha/controls/delta_e-rad": delta_e, **INTEGRATORS}, "duration": duration, "record": record,
-           "every": every}
+    ic = {
+        "ic/h-sl-ft": altitude.geometric_ft,
+        "ic/lat-geod-deg": 45.0,
+        "ic/long-gc-deg": 0.0,
+        "ic/u-fps": v0[0] / FT,
+        "ic/v-fps": v0[1] / FT,
+        "ic/w-fps": v0[2] / FT,
+        "ic/phi-rad": euler[0],
+        "ic/theta-rad": euler[1],
+        "ic/psi-true-rad": euler[2],
+        "ic/p-rad_sec": omega[0],
+        "ic/q-rad_sec": omega[1],
+        "ic/r-rad_sec": omega[2],
+    }
+    states = [
+        "velocities/u-aero-fps",
+        "velocities/v-aero-fps",
+        "velocities/w-aero-fps",
+        "velocities/p-aero-rad_sec",
+        "velocities/q-aero-rad_sec",
+        "velocities/r-aero-rad_sec",
+        "attitude/phi-rad",
+        "attitude/theta-rad",
+        "attitude/psi-rad",
+    ]
+    record = states + [
+        "atmosphere/rho-slugs_ft3",
+        "position/h-sl-ft",
+        *(f"accelerations/{a}dot-ft_sec2" for a in "uvw"),
+        *(f"accelerations/{a}dot-rad_sec2" for a in "pqr"),
+        "aero/hialpha/sigma-rad",
+        "aero/hialpha/psi-rad",
+        "forces/fbx-aero-lbs",
+        "forces/fby-aero-lbs",
+        "forces/fbz-aero-lbs",
+        "moments/l-aero-lbsft",
+        "moments/m-aero-lbsft",
+        "moments/n-aero-lbsft",
+    ]
+    cfg = {
+        "root": str(tmp_path),
+        "model": name,
+        "properties": list(JSBSIM_PROPERTIES),
+        "dt": dt,
+        "ic": ic,
+        "set": {"hialpha/controls/delta_e-rad": delta_e, **INTEGRATORS},
+        "duration": duration,
+        "record": record,
+        "every": every,
+    }
     j = {k: np.array(v) for k, v in _run_jsbsim(_FLY, cfg).items()}
     # the same start: JSBSim's density is the aircraft's; its sigma, psi of R are those we set
     assert j["atmosphere/rho-slugs_ft3"][0] * SLUG_FT3 == pytest.approx(aircraft.density, rel=1e-4)
@@ -308,8 +372,9 @@ def test_exported_aircraft_flies_in_jsbsim_as_flightsim_table_mode(tmp_path):
     assert j["aero/hialpha/psi-rad"][0] == pytest.approx(np.arctan2(v_ref[1], v_ref[2]), abs=1e-9)
 
     block = fs.TableAero(tables, aircraft, interpolation="linear")
-    x0 = fs.FreeFlight.initial_state(speed, sigma, psi, euler=euler, omega_b=omega,
-                                     position_e=(0, 0, -altitude.geometric_m))
+    x0 = fs.FreeFlight.initial_state(
+        speed, sigma, psi, euler=euler, omega_b=omega, position_e=(0, 0, -altitude.geometric_m)
+    )
     # the loads at the start are the same numbers (Eq. 1, increments, moment transfer)
     loads = block.loads(0.0, v0, np.array(omega), np.array([delta_e, 0.0]))
     force_js = np.array([j[f"forces/fb{a}-aero-lbs"][0] for a in "xyz"]) * LBF
@@ -320,8 +385,14 @@ def test_exported_aircraft_flies_in_jsbsim_as_flightsim_table_mode(tmp_path):
     options = fs.IntegrationOptions(method="rk4", dt=dt)
 
     def history(ac, gravity):
-        tr = fs.simulate(fs.FreeFlight(ac, gravity=gravity), fs.TableAero(tables, ac, interpolation="linear"), x0,
-                         duration, u=[delta_e, 0.0], options=options)
+        tr = fs.simulate(
+            fs.FreeFlight(ac, gravity=gravity),
+            fs.TableAero(tables, ac, interpolation="linear"),
+            x0,
+            duration,
+            u=[delta_e, 0.0],
+            options=options,
+        )
         assert tr.success, tr.message
         k = np.arange(0, tr.time.size, every)
         assert np.allclose(tr.time[k], np.arange(k.size) * every * dt)
@@ -344,22 +415,31 @@ def test_exported_aircraft_flies_in_jsbsim_as_flightsim_table_mode(tmp_path):
     # density JSBSim reached farthest from the aircraft's
     rho_js = j["atmosphere/rho-slugs_ft3"] * SLUG_FT3
     rho_far = float(rho_js[np.argmax(np.abs(rho_js - aircraft.density))])
-    bound_hist = history(aircraft.replace(density=rho_far), fs.rigid_body.STANDARD_GRAVITY - np.linalg.norm(offset_v_dot))
+    bound_hist = history(
+        aircraft.replace(density=rho_far), fs.rigid_body.STANDARD_GRAVITY - np.linalg.norm(offset_v_dot)
+    )
     floor = 1e-3
     bound = np.maximum.accumulate(np.abs(bound_hist - fs_hist), axis=0)
     tolerance = 3.0 * bound + floor
     diff = np.abs(js_hist - fs_hist)
     diff[:, 6:] = np.abs(np.angle(np.exp(1j * (js_hist[:, 6:] - fs_hist[:, 6:]))))  # JSBSim's psi is in [0, 2 pi)
     fmt = {"float": "{:.2g}".format}
-    print("max |JSBSim - flightsim| (u v w m/s, p q r rad/s, phi theta psi rad):",
-          np.array2string(diff.max(axis=0), formatter=fmt), "\ntolerance at the end:", np.array2string(tolerance[-1], formatter=fmt),
-          "\nacceleration offset at the start:", offset_v_dot, offset_omega_dot)
+    print(
+        "max |JSBSim - flightsim| (u v w m/s, p q r rad/s, phi theta psi rad):",
+        np.array2string(diff.max(axis=0), formatter=fmt),
+        "\ntolerance at the end:",
+        np.array2string(tolerance[-1], formatter=fmt),
+        "\nacceleration offset at the start:",
+        offset_v_dot,
+        offset_omega_dot,
+    )
     assert np.all(diff <= tolerance), (diff / tolerance).max(axis=0)
     assert np.all(np.ptp(fs_hist[:, :6], axis=0) > 0.1)  # every state moved: the comparison is not vacuous
 
 
 def test_missing_jsbsim_says_how_to_install_it(monkeypatch):
     from flightsim.jsbsim_export import import_jsbsim
+
     monkeypatch.setitem(sys.modules, "jsbsim", None)  # makes `import jsbsim` raise ImportError
     with pytest.raises(ImportError, match="pip install jsbsim"):
         import_jsbsim()
@@ -389,8 +469,16 @@ def test_products_of_inertia_give_jsbsim_the_same_angular_accelerations(tmp_path
         name = export_jsbsim(aircraft, tables, tmp_path / "aircraft", name="products")
     sigma, psi, speed, omega = np.radians(25.0), np.radians(2.0), 6.5, (0.3, 0.1, 0.3)
     v0 = speed * np.array([np.cos(sigma), np.sin(sigma) * np.sin(psi), np.sin(sigma) * np.cos(psi)])
-    ic = {"ic/h-sl-ft": 1000.0 / FT, "ic/lat-geod-deg": 45.0, "ic/u-fps": v0[0] / FT, "ic/v-fps": v0[1] / FT,
-          "ic/w-fps": v0[2] / FT, "ic/p-rad_sec": omega[0], "ic/q-rad_sec": omega[1], "ic/r-rad_sec": omega[2]}
+    ic = {
+        "ic/h-sl-ft": 1000.0 / FT,
+        "ic/lat-geod-deg": 45.0,
+        "ic/u-fps": v0[0] / FT,
+        "ic/v-fps": v0[1] / FT,
+        "ic/w-fps": v0[2] / FT,
+        "ic/p-rad_sec": omega[0],
+        "ic/q-rad_sec": omega[1],
+        "ic/r-rad_sec": omega[2],
+    }
     *omega_dot_js, rho = _run_jsbsim(_ACCEL, {"root": str(tmp_path), "model": name, "ic": ic})
     aircraft = aircraft.replace(density=rho * SLUG_FT3)  # JSBSim's density at 1000 m
     x0 = fs.FreeFlight.initial_state(speed, sigma, psi, omega_b=omega, position_e=(0, 0, -1000.0))
@@ -423,14 +511,32 @@ def test_exported_script_runs_the_aircraft_from_its_initial_conditions(tmp_path)
     sigma, psi, speed = np.radians(25.0), np.radians(2.0), 6.5
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", TableRangeWarning)
-        script = export_jsbsim_script(aircraft, tables, tmp_path, name="glider", speed=speed, sigma=sigma, psi=psi,
-                                      euler=(0.1, 0.05, 0.0), omega_b=(0.3, 0.0, 0.0), inputs={"delta_e": -0.2},
-                                      duration=0.2, dt=1e-3)
+        script = export_jsbsim_script(
+            aircraft,
+            tables,
+            tmp_path,
+            name="glider",
+            speed=speed,
+            sigma=sigma,
+            psi=psi,
+            euler=(0.1, 0.05, 0.0),
+            omega_b=(0.3, 0.0, 0.0),
+            inputs={"delta_e": -0.2},
+            duration=0.2,
+            dt=1e-3,
+        )
     assert script == str(tmp_path / "scripts" / "glider.xml")
     assert (tmp_path / "aircraft" / "glider" / "glider.xml").is_file()
-    read = ["velocities/u-fps", "velocities/v-fps", "velocities/w-fps", "attitude/phi-rad", "attitude/theta-rad",
-            "position/h-sl-ft", "hialpha/controls/delta_e-rad",
-            *(f"simulation/integrator/{a}/{b}" for a in ("rate", "position") for b in ("rotational", "translational"))]
+    read = [
+        "velocities/u-fps",
+        "velocities/v-fps",
+        "velocities/w-fps",
+        "attitude/phi-rad",
+        "attitude/theta-rad",
+        "position/h-sl-ft",
+        "hialpha/controls/delta_e-rad",
+        *(f"simulation/integrator/{a}/{b}" for a in ("rate", "position") for b in ("rotational", "translational")),
+    ]
     out = _run_jsbsim(_SCRIPT, {"root": str(tmp_path), "script": "scripts/glider.xml", "read": read})
     start = out["start"]
     v0 = speed * np.array([np.cos(sigma), np.sin(sigma) * np.sin(psi), np.sin(sigma) * np.cos(psi)]) / FT

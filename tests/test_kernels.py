@@ -122,17 +122,28 @@ def test_packed_lattice_segments_are_the_segments_of_the_wake_and_the_bound_latt
     a, b, g, c = [], [], [], []
     for r in range(n_rows):
         for s in range(4):
-            a.append(wake[r + 1, sep_a[s]]), b.append(wake[r + 1, sep_b[s]]), g.append(cross[r, s]), c.append(cross_core[r * 4 + s])
+            (
+                a.append(wake[r + 1, sep_a[s]]),
+                b.append(wake[r + 1, sep_b[s]]),
+                g.append(cross[r, s]),
+                c.append(cross_core[r * 4 + s]),
+            )
     for r in range(n_rows):
         for q in range(n_q):
             a.append(wake[r, q]), b.append(wake[r + 1, q]), g.append(stream[r, q]), c.append(stream_core[r * n_q + q])
-    a, b, g, c = np.array(a + list(bound_a)), np.array(b + list(bound_b)), np.array(g + list(bound_g)), np.array(c + [0.07] * 3)
+    a, b, g, c = (
+        np.array(a + list(bound_a)),
+        np.array(b + list(bound_b)),
+        np.array(g + list(bound_g)),
+        np.array(c + [0.07] * 3),
+    )
     targets = rng.normal(size=(6, 3))
     expected = np.zeros((6, 3))
     kernels.add_velocity(targets, a, b, g, c, expected)
     packed = np.zeros((9, g.size))
-    k = kernels.pack_lattice_segments(wake, n_rows, sep_a, sep_b, cross, stream, cross_core, stream_core,
-                                      bound_a, bound_b, bound_g, 0.07, packed)
+    k = kernels.pack_lattice_segments(
+        wake, n_rows, sep_a, sep_b, cross, stream, cross_core, stream_core, bound_a, bound_b, bound_g, 0.07, packed
+    )
     assert k == g.size - 2
     out = np.zeros((6, 3))
     kernels.add_packed_velocity(targets, packed, k, out)

@@ -79,14 +79,17 @@ def inside(m, rng, n):
 
 # --------------------------------------------------------------------------- hand-computed
 
+
 def hand_tables():
     """2 x 2 grid, sigma 20/30 deg, psi 0/10 deg; term t, coefficient k scaled by (t+1)(k+1).
 
     Even terms carry [[1, 2], [3, 5]], odd terms [[0, 2], [0, 5]] (zero at psi = 0).
     """
     even, odd = np.array([[1.0, 2.0], [3.0, 5.0]]), np.array([[0.0, 2.0], [0.0, 5.0]])
-    terms = {t: {k: (i + 1) * (j + 1) * (even if aero.PARITY[t][k] > 0 else odd) for j, k in enumerate(C)}
-             for i, t in enumerate(aero.TERMS)}
+    terms = {
+        t: {k: (i + 1) * (j + 1) * (even if aero.PARITY[t][k] > 0 else odd) for j, k in enumerate(C)}
+        for i, t in enumerate(aero.TERMS)
+    }
     return aero.Tables(np.radians([20.0, 30.0]), np.radians([0.0, 10.0]), **terms, wing=WING)
 
 
@@ -129,6 +132,7 @@ def test_hand_computed_value_spline():
 
 # --------------------------------------------------------------------------- interpolation
 
+
 @pytest.mark.parametrize("interpolation", ["spline", "linear"])
 @pytest.mark.parametrize("grid", list(GRIDS))
 def test_table_values_are_interpolated_exactly_at_the_nodes(grid, interpolation):
@@ -138,8 +142,9 @@ def test_table_values_are_interpolated_exactly_at_the_nodes(grid, interpolation)
     got = evaluate_terms(m, s, p)
     for term in aero.TERMS:
         for k in C:
-            np.testing.assert_allclose(got[term][k], t.term(term)[k], rtol=0, atol=1e-12,
-                                       err_msg=f"{grid} {interpolation} {term} {k}")
+            np.testing.assert_allclose(
+                got[term][k], t.term(term)[k], rtol=0, atol=1e-12, err_msg=f"{grid} {interpolation} {term} {k}"
+            )
 
 
 @pytest.mark.parametrize("grid", ["paper 3x3", "4x4", "2x2", "1x3", "4x1 psi 5"])
@@ -155,8 +160,13 @@ def test_linear_interpolation_matches_scipy(grid):
         for k in C:
             v = t.term(term)[k].reshape([g.size for g in (t.sigma, t.psi) if g.size > 1])
             ref = RegularGridInterpolator(tuple(g for _, g in axes), v, method="linear")
-            np.testing.assert_allclose(got[term][k], ref(np.column_stack([a for a, _ in axes])),
-                                       rtol=0, atol=1e-12, err_msg=f"{grid} {term} {k}")
+            np.testing.assert_allclose(
+                got[term][k],
+                ref(np.column_stack([a for a, _ in axes])),
+                rtol=0,
+                atol=1e-12,
+                err_msg=f"{grid} {term} {k}",
+            )
 
 
 def scipy_tensor_spline(grids, degrees, values, points):
@@ -188,15 +198,18 @@ def test_spline_matches_scipy_tensor_product_not_a_knot_spline(grid):
             np.testing.assert_allclose(got[term][k], ref, rtol=0, atol=1e-11, err_msg=f"{grid} {term} {k}")
 
 
-@pytest.mark.parametrize(("grid", "interpolation", "degrees"), [
-    ("paper 3x3", "spline", {"sigma": 2, "psi": 3}),  # psi mirrored to 5 points
-    ("4x4", "spline", {"sigma": 3, "psi": 3}),
-    ("2x2", "spline", {"sigma": 1, "psi": 2}),
-    ("1x3", "spline", {"sigma": 0, "psi": 3}),
-    ("3x1 psi 0", "spline", {"sigma": 2, "psi": 0}),
-    ("4x1 psi 5", "spline", {"sigma": 3, "psi": 1}),  # psi -5, 5
-    ("paper 3x3", "linear", {"sigma": 1, "psi": 1}),
-])
+@pytest.mark.parametrize(
+    ("grid", "interpolation", "degrees"),
+    [
+        ("paper 3x3", "spline", {"sigma": 2, "psi": 3}),  # psi mirrored to 5 points
+        ("4x4", "spline", {"sigma": 3, "psi": 3}),
+        ("2x2", "spline", {"sigma": 1, "psi": 2}),
+        ("1x3", "spline", {"sigma": 0, "psi": 3}),
+        ("3x1 psi 0", "spline", {"sigma": 2, "psi": 0}),
+        ("4x1 psi 5", "spline", {"sigma": 3, "psi": 1}),  # psi -5, 5
+        ("paper 3x3", "linear", {"sigma": 1, "psi": 1}),
+    ],
+)
 def test_interpolation_degree_per_axis(grid, interpolation, degrees):
     assert model(grid, interpolation=interpolation).degrees == degrees
 
@@ -261,9 +274,15 @@ RATE = st.floats(-0.3, 0.3)
 
 
 @settings(max_examples=60, deadline=None)
-@given(grid=st.sampled_from(["paper 3x3", "4x4", "2x2", "3x1 psi 0", "4x1 psi 5"]),
-       interpolation=st.sampled_from(["spline", "linear"]),
-       u=ANGLE01, v=ANGLE01, sd=RATE, pd=RATE, ph=RATE)
+@given(
+    grid=st.sampled_from(["paper 3x3", "4x4", "2x2", "3x1 psi 0", "4x1 psi 5"]),
+    interpolation=st.sampled_from(["spline", "linear"]),
+    u=ANGLE01,
+    v=ANGLE01,
+    sd=RATE,
+    pd=RATE,
+    ph=RATE,
+)
 def test_mirror_symmetry(grid, interpolation, u, v, sd, pd, ph):
     """(sigma, -psi, sigma_dot, -psi_dot, -phi_dot) flips CY, Cl, Cn and keeps CX, CN, Cm."""
     m = model(grid, interpolation=interpolation)
@@ -277,8 +296,7 @@ def test_mirror_symmetry(grid, interpolation, u, v, sd, pd, ph):
 
 
 @settings(max_examples=60, deadline=None)
-@given(u=ANGLE01, v=ANGLE01, r1=st.tuples(RATE, RATE, RATE), r2=st.tuples(RATE, RATE, RATE),
-       alpha=st.floats(-0.5, 0.5))
+@given(u=ANGLE01, v=ANGLE01, r1=st.tuples(RATE, RATE, RATE), r2=st.tuples(RATE, RATE, RATE), alpha=st.floats(-0.5, 0.5))
 def test_eq1_is_affine_in_the_rates(u, v, r1, r2, alpha):
     """C(r1 + alpha r2) = C(0) + (C(r1) - C(0)) + alpha (C(r2) - C(0))."""
     m = model("4x4", max_rate=None)
@@ -309,12 +327,12 @@ def test_each_rate_term_multiplies_its_own_rate():
     sd, pd, ph = rng.uniform(-0.3, 0.3, (3, 50))
     r = m.evaluate(s, p, sd, pd, ph)
     for k in C:
-        expected = (terms["static"][k] + sd * terms["sigma_dot"][k] + pd * terms["psi_dot"][k]
-                    + ph * terms["phi_dot"][k])
+        expected = terms["static"][k] + sd * terms["sigma_dot"][k] + pd * terms["psi_dot"][k] + ph * terms["phi_dot"][k]
         np.testing.assert_allclose(r[k], expected, rtol=0, atol=1e-12)
 
 
 # --------------------------------------------------------------------------- one definition
+
 
 def test_evaluate_is_the_casadi_function():
     """evaluate() runs the Function casadi_function() returns: same numbers, bit for bit."""
@@ -405,13 +423,17 @@ def test_casadi_function_clamps_outside_the_grid_and_bounds_give_the_box():
 
 # --------------------------------------------------------------------------- out of range
 
-@pytest.mark.parametrize(("args", "pattern"), [
-    ((np.radians(35.0), 0.0, 0, 0, 0), r"sigma = 35 deg is outside the table range 20\.\.30 deg"),
-    ((np.radians([25.0, 19.0, 18.0]), 0.0, 0, 0, 0), r"sigma = 18 deg .*\(2 of 3 values\)"),
-    ((np.radians(25.0), np.radians(-12.5), 0, 0, 0), r"psi = -12\.5 deg is outside the table range -10\.\.10 deg"),
-    ((np.radians(25.0), 0.0, 0, 0.5, 0), r"psi_dot = 0\.5 \(rate b/2U\) is beyond max_rate = 0\.3"),
-    ((np.radians(25.0), 0.0, -0.31, 0, 0), r"sigma_dot = -0\.31 .*max_rate = 0\.3"),
-])
+
+@pytest.mark.parametrize(
+    ("args", "pattern"),
+    [
+        ((np.radians(35.0), 0.0, 0, 0, 0), r"sigma = 35 deg is outside the table range 20\.\.30 deg"),
+        ((np.radians([25.0, 19.0, 18.0]), 0.0, 0, 0, 0), r"sigma = 18 deg .*\(2 of 3 values\)"),
+        ((np.radians(25.0), np.radians(-12.5), 0, 0, 0), r"psi = -12\.5 deg is outside the table range -10\.\.10 deg"),
+        ((np.radians(25.0), 0.0, 0, 0.5, 0), r"psi_dot = 0\.5 \(rate b/2U\) is beyond max_rate = 0\.3"),
+        ((np.radians(25.0), 0.0, -0.31, 0, 0), r"sigma_dot = -0\.31 .*max_rate = 0\.3"),
+    ],
+)
 def test_out_of_range_raises_naming_the_variable_value_and_range(args, pattern):
     with pytest.raises(ValueError, match=pattern):
         model("paper 3x3").evaluate(*args)
@@ -472,16 +494,20 @@ def test_a_one_point_axis_is_constant_and_its_range_is_that_point(grid):
 
 # --------------------------------------------------------------------------- bad input
 
-@pytest.mark.parametrize(("args", "error", "pattern"), [
-    (("0.4", 0.0, 0, 0, 0), TypeError, "sigma must be a real number"),
-    ((0.4, None, 0, 0, 0), TypeError, "psi must be a real number"),
-    ((0.4, 0.0, 0.1j, 0, 0), TypeError, "sigma_dot must be a real number"),
-    ((0.4, 0.0, 0, True, 0), TypeError, "psi_dot must be a real number"),
-    ((0.4, 0.0, 0, 0, ca.SX.sym("r")), TypeError, "use casadi_function"),
-    ((0.4, 0.0, 0, 0, [0.0, [0.1, 0.2]]), ValueError, "phi_dot is not a regular array"),
-    ((0.4, 0.0, np.nan, 0, 0), ValueError, "sigma_dot must be finite, got nan"),
-    ((np.full(3, 0.4), np.zeros(4), 0, 0, 0), ValueError, r"do not broadcast together: sigma \(3,\), psi \(4,\)"),
-])
+
+@pytest.mark.parametrize(
+    ("args", "error", "pattern"),
+    [
+        (("0.4", 0.0, 0, 0, 0), TypeError, "sigma must be a real number"),
+        ((0.4, None, 0, 0, 0), TypeError, "psi must be a real number"),
+        ((0.4, 0.0, 0.1j, 0, 0), TypeError, "sigma_dot must be a real number"),
+        ((0.4, 0.0, 0, True, 0), TypeError, "psi_dot must be a real number"),
+        ((0.4, 0.0, 0, 0, ca.SX.sym("r")), TypeError, "use casadi_function"),
+        ((0.4, 0.0, 0, 0, [0.0, [0.1, 0.2]]), ValueError, "phi_dot is not a regular array"),
+        ((0.4, 0.0, np.nan, 0, 0), ValueError, "sigma_dot must be finite, got nan"),
+        ((np.full(3, 0.4), np.zeros(4), 0, 0, 0), ValueError, r"do not broadcast together: sigma \(3,\), psi \(4,\)"),
+    ],
+)
 def test_bad_input_gives_clear_errors(args, error, pattern):
     with pytest.raises(error, match=pattern):
         model("paper 3x3").evaluate(*args)
@@ -508,6 +534,7 @@ def test_bad_options_are_refused():
 
 # --------------------------------------------------------------------------- moment transfer
 
+
 def random_coefficients(rng, n):
     return {k: rng.normal(size=n) for k in C}
 
@@ -519,13 +546,24 @@ def r_cross_f(coefficients, h_a, h_b, span, chord, q_s=1.7):
     r_a = np.array([-h_a * chord, 0.0, 0.0])  # reference points on the root chord, apex at the origin
     r_b = np.array([-h_b * chord, 0.0, 0.0])
     m_b = m_a + np.cross(r_a - r_b, f)
-    return {"CX": f[:, 0] / q_s, "CY": f[:, 1] / q_s, "CN": -f[:, 2] / q_s,
-            "Cl": m_b[:, 0] / (q_s * span), "Cm": m_b[:, 1] / (q_s * chord), "Cn": m_b[:, 2] / (q_s * span)}
+    return {
+        "CX": f[:, 0] / q_s,
+        "CY": f[:, 1] / q_s,
+        "CN": -f[:, 2] / q_s,
+        "Cl": m_b[:, 0] / (q_s * span),
+        "Cm": m_b[:, 1] / (q_s * chord),
+        "Cn": m_b[:, 2] / (q_s * span),
+    }
 
 
 @settings(max_examples=40, deadline=None)
-@given(h_a=st.floats(-0.5, 1.5), h_b=st.floats(-0.5, 1.5), seed=st.integers(0, 2**31),
-       span=st.floats(0.1, 10.0), chord=st.floats(0.1, 10.0))
+@given(
+    h_a=st.floats(-0.5, 1.5),
+    h_b=st.floats(-0.5, 1.5),
+    seed=st.integers(0, 2**31),
+    span=st.floats(0.1, 10.0),
+    chord=st.floats(0.1, 10.0),
+)
 def test_static_moment_transfer_is_r_cross_f_and_round_trips(h_a, h_b, seed, span, chord):
     c_a = random_coefficients(np.random.default_rng(seed), 20)
     c_b = transfer_moments(c_a, h_a, h_b, span=span, root_chord=chord)
@@ -582,6 +620,7 @@ def test_model_about_another_reference_transfers_every_term():
 
 
 # --------------------------------------------------------------------------- objects
+
 
 def test_pickle_round_trip_rebuilds_the_same_model():
     m = model("4x4", out_of_range="clamp", max_rate=0.2)

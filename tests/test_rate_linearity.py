@@ -28,13 +28,25 @@ def _rate_terms(options, rows=vlm.PAPER_ROWS):
     out = []
     for amp in np.radians(AMPLITUDES_DEG):
         motions = aero.CharacteristicMotions(pitch_amplitude=amp, roll_amplitude=amp)
-        t = aero.build_tables(vlm.delta_wing(rows=rows), np.radians([25.0]), np.radians([0.0]),
-                              aero.SerialExecutor(), motions=motions, options=options, progress=False, cache_dir=False)
+        t = aero.build_tables(
+            vlm.delta_wing(rows=rows),
+            np.radians([25.0]),
+            np.radians([0.0]),
+            aero.SerialExecutor(),
+            motions=motions,
+            options=options,
+            progress=False,
+            cache_dir=False,
+        )
         out.append(np.array([t.sigma_dot["CN"][0, 0], t.sigma_dot["Cm"][0, 0], t.psi_dot["Cl"][0, 0]]))
     return out
 
 
-@pytest.mark.parametrize("options", [vlm.SolverOptions(), vlm.SolverOptions(scheme=vlm.NumericalScheme(clearance=0.0))], ids=["default", "no layer"])
+@pytest.mark.parametrize(
+    "options",
+    [vlm.SolverOptions(), vlm.SolverOptions(scheme=vlm.NumericalScheme(clearance=0.0))],
+    ids=["default", "no layer"],
+)
 def test_rate_terms_are_linear_in_the_amplitude(options):
     small, large = _rate_terms(options)
     # each term against the largest of the three in size, so that a term near zero is not
@@ -45,11 +57,23 @@ def test_rate_terms_are_linear_in_the_amplitude(options):
 NO_LAYER = vlm.SolverOptions(scheme=vlm.NumericalScheme(clearance=0.0))
 
 
-@pytest.mark.parametrize("options", [
-    pytest.param(vlm.SolverOptions(), marks=pytest.mark.xfail(strict=True, reason=(
-        "on 8 rows and more the clearance layer's lift of convected nodes is a non-smooth constraint on the "
-        "oscillating sheet: the terms depend on the amplitude (docs/tables.md, 'Rate terms against the lattice')"))),
-    NO_LAYER], ids=["default", "no layer"])
+@pytest.mark.parametrize(
+    "options",
+    [
+        pytest.param(
+            vlm.SolverOptions(),
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason=(
+                    "on 8 rows and more the clearance layer's lift of convected nodes is a non-smooth constraint on the "
+                    "oscillating sheet: the terms depend on the amplitude (docs/tables.md, 'Rate terms against the lattice')"
+                ),
+            ),
+        ),
+        NO_LAYER,
+    ],
+    ids=["default", "no layer"],
+)
 def test_rate_terms_are_linear_in_the_amplitude_on_a_finer_lattice(options):
     """The same check on 8 rows.  Without the layer the discretisation stays linear in the
     amplitude; with it the pitch terms move by several per cent and the near-neutral roll

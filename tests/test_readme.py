@@ -30,11 +30,14 @@ def test_readme_example_runs_as_an_unguarded_script(tmp_path):
     assert "BrokenProcessPool" not in done.stderr
 
 
-@pytest.mark.parametrize(("source", "unguarded"), [
-    ("import aero\naero.build_tables(...)\n", True),
-    ("import aero\n\nif __name__ == '__main__':\n    aero.build_tables(...)\n", False),
-    ('def main():\n    pass\n\n\nif "__main__" == __name__:\n    main()\n', False),
-])
+@pytest.mark.parametrize(
+    ("source", "unguarded"),
+    [
+        ("import aero\naero.build_tables(...)\n", True),
+        ("import aero\n\nif __name__ == '__main__':\n    aero.build_tables(...)\n", False),
+        ('def main():\n    pass\n\n\nif "__main__" == __name__:\n    main()\n', False),
+    ],
+)
 def test_unguarded_scripts_are_recognised(tmp_path, monkeypatch, source, unguarded):
     path = tmp_path / "script.py"
     path.write_text(source)

@@ -28,12 +28,27 @@ ROOT = Path(__file__).resolve().parents[1]
 DEADLINE = 10.0
 #: Seconds the build gets to start its workers and finish a first run (about 4 s).
 START = 40.0
-BUILD = [sys.executable, "-m", "aero.build", "--sigma-deg", "20", "25", "30", "--psi-deg", "0", "5", "10",
-         "--workers", "2", "--no-progress"]
+BUILD = [
+    sys.executable,
+    "-m",
+    "aero.build",
+    "--sigma-deg",
+    "20",
+    "25",
+    "30",
+    "--psi-deg",
+    "0",
+    "5",
+    "10",
+    "--workers",
+    "2",
+    "--no-progress",
+]
 
 linux = pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="finds child processes through /proc (Linux)")
-main_thread = pytest.mark.skipif(threading.current_thread() is not threading.main_thread(),
-                                 reason="signal handlers are set in the main thread only")
+main_thread = pytest.mark.skipif(
+    threading.current_thread() is not threading.main_thread(), reason="signal handlers are set in the main thread only"
+)
 
 
 def _children(pid: int) -> list[int]:
@@ -77,14 +92,21 @@ class _Drain:
 
 
 @linux
-@pytest.mark.parametrize("sig, status", [(signal.SIGKILL, -signal.SIGKILL), (signal.SIGTERM, 128 + signal.SIGTERM),
-                                         (signal.SIGINT, -signal.SIGINT)])
+@pytest.mark.parametrize(
+    "sig, status",
+    [(signal.SIGKILL, -signal.SIGKILL), (signal.SIGTERM, 128 + signal.SIGTERM), (signal.SIGINT, -signal.SIGINT)],
+)
 def test_a_killed_build_leaves_no_process_and_closes_its_pipes(tmp_path, sig, status):
     if sig == signal.SIGINT and signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
         pytest.skip("SIGINT is ignored here, so the build would ignore it too")
     cache = tmp_path / "cache"
-    proc = subprocess.Popen(BUILD + ["--cache-dir", str(cache), "--out", str(tmp_path / "t.npz")], cwd=ROOT,
-                            stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc = subprocess.Popen(
+        BUILD + ["--cache-dir", str(cache), "--out", str(tmp_path / "t.npz")],
+        cwd=ROOT,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
     out, err = _Drain(proc.stdout), _Drain(proc.stderr)
     seen = set()
     try:
@@ -97,18 +119,23 @@ def test_a_killed_build_leaves_no_process_and_closes_its_pipes(tmp_path, sig, st
                 break
             time.sleep(0.05)
         else:
-            pytest.fail(f"the build did not get two workers computing within {START:g} s (exit status "
-                        f"{proc.poll()}): {err.data[-2000:].decode(errors='replace')}")
+            pytest.fail(
+                f"the build did not get two workers computing within {START:g} s (exit status "
+                f"{proc.poll()}): {err.data[-2000:].decode(errors='replace')}"
+            )
         seen.update(_children(proc.pid))
         killed = time.monotonic()
         os.kill(proc.pid, sig)
         proc.wait(DEADLINE)
-        while time.monotonic() - killed < DEADLINE and (any(_alive(k) for k in seen) or not out.done.is_set()
-                                                        or not err.done.is_set()):
+        while time.monotonic() - killed < DEADLINE and (
+            any(_alive(k) for k in seen) or not out.done.is_set() or not err.done.is_set()
+        ):
             time.sleep(0.05)
         left = {k: _cmdline(k) for k in seen if _alive(k)}
         assert not left, f"still running {time.monotonic() - killed:.1f} s after {sig.name}: {left}"
-        assert out.done.is_set() and err.done.is_set(), f"the build's pipes are still open {DEADLINE:g} s after {sig.name}"
+        assert out.done.is_set() and err.done.is_set(), (
+            f"the build's pipes are still open {DEADLINE:g} s after {sig.name}"
+        )
         assert proc.returncode == status, err.data[-2000:].decode(errors="replace")
         # what was stored is whole, so a rerun resumes from it; no temporary file is left behind
         entries = sorted(cache.glob("run-*.npz"))
@@ -169,15 +196,17 @@ def test_sigterm_in_the_pool_exits_with_status_143_after_the_finally_blocks(tmp_
     """With the default SIGTERM action, SIGTERM inside the block is SystemExit(143): the
     ``finally`` blocks run (here one writes a file) and the process exits 128 + 15."""
     marker = tmp_path / "finally-ran"
-    script = ("import os, signal, time\n"
-              "from aero.build import default_executor\n"
-              "if __name__ == '__main__':\n"
-              "    try:\n"
-              "        with default_executor(1) as pool:\n"
-              "            os.kill(os.getpid(), signal.SIGTERM)\n"
-              "            time.sleep(30)\n"
-              "    finally:\n"
-              f"        open({str(marker)!r}, 'w').close()\n")
+    script = (
+        "import os, signal, time\n"
+        "from aero.build import default_executor\n"
+        "if __name__ == '__main__':\n"
+        "    try:\n"
+        "        with default_executor(1) as pool:\n"
+        "            os.kill(os.getpid(), signal.SIGTERM)\n"
+        "            time.sleep(30)\n"
+        "    finally:\n"
+        f"        open({str(marker)!r}, 'w').close()\n"
+    )
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, timeout=60, cwd=ROOT)
     assert proc.returncode == 128 + signal.SIGTERM, proc.stderr.decode(errors="replace")
     assert marker.exists()

@@ -20,9 +20,30 @@ from scenarios import paper, report
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
     out = tmp_path_factory.mktemp("paper")
-    code = paper.main(["--attached", "--rows", "3", "--sigma-deg", "20", "30", "--psi-deg", "0", "10",
-                       "--travel", "8", "--transient", "3", "--no-cache", "--workers", "1", "--no-progress",
-                       "--report", "--out", str(out)])
+    code = paper.main(
+        [
+            "--attached",
+            "--rows",
+            "3",
+            "--sigma-deg",
+            "20",
+            "30",
+            "--psi-deg",
+            "0",
+            "10",
+            "--travel",
+            "8",
+            "--transient",
+            "3",
+            "--no-cache",
+            "--workers",
+            "1",
+            "--no-progress",
+            "--report",
+            "--out",
+            str(out),
+        ]
+    )
     assert code == 0
     return out
 
@@ -33,8 +54,9 @@ def test_report_embeds_every_figure_and_every_error_value(run_dir):
         summary = json.load(fh)
     assert summary["figures"]
     for name in summary["figures"]:
-        m = re.search(rf'<figure id="{re.escape(name)}"><img alt="[^"]*" src="data:image/png;base64,([A-Za-z0-9+/=]+)"',
-                      page)
+        m = re.search(
+            rf'<figure id="{re.escape(name)}"><img alt="[^"]*" src="data:image/png;base64,([A-Za-z0-9+/=]+)"', page
+        )
         assert m, f"figure {name} not embedded"
         assert base64.b64decode(m.group(1)) == (run_dir / name).read_bytes()
     for case in summary["cases"]:

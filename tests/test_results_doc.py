@@ -22,16 +22,54 @@ def test_results_table_reports_each_lattice_and_judges_the_targets(tmp_path):
     rising toward lifting-surface theory with the lattice (it approaches from below), and a
     verdict for every target that the JSON's own numbers support."""
     out = tmp_path / "results.md"
-    argv = ["--out", str(out), "--rows", "3", "4", str(vlm.DEFAULT_ROWS), "--sigma-deg", "20",
-            "--sensitivity-sigma-deg", "20", "--travel", "4", "--window", "1", "--paper-summary", "none",
-            "--breakdown-summary", "none", "--stability-summary", "none", "--wing-rock-folder", "none", "--rate-rows", "3",
-            "--derivative-rows", "3", "5", "--cache-dir", str(tmp_path / "runs"), "--no-progress", "--workers", "1"]
-    reduced = {"SENSITIVITY": results.SENSITIVITY[:2],  # the core at 0.5 and 1.5 times its default
-               "DERIVATIVE_SEPARATED": {"sigma_deg": 20.0, "rows": 3, "table_sigma_deg": (15.0, 20.0, 25.0),
-                                        "table_psi_deg": (0.0, 5.0)},
-               "DERIVATIVE_STEP_CASES": ((3, False, 20.0),), "DERIVATIVE_STEPS": ((0.5, 0.005), (1.0, 0.01)),
-               "SPIN_SIGMA_DEG": (20.0,), "MOTION_LATTICES": ((False, 3),),
-               "MOTION_VARIANTS": (("coning rate 0.1", {"coning_rates": (0.1,)}, {}),)}
+    argv = [
+        "--out",
+        str(out),
+        "--rows",
+        "3",
+        "4",
+        str(vlm.DEFAULT_ROWS),
+        "--sigma-deg",
+        "20",
+        "--sensitivity-sigma-deg",
+        "20",
+        "--travel",
+        "4",
+        "--window",
+        "1",
+        "--paper-summary",
+        "none",
+        "--breakdown-summary",
+        "none",
+        "--stability-summary",
+        "none",
+        "--wing-rock-folder",
+        "none",
+        "--rate-rows",
+        "3",
+        "--derivative-rows",
+        "3",
+        "5",
+        "--cache-dir",
+        str(tmp_path / "runs"),
+        "--no-progress",
+        "--workers",
+        "1",
+    ]
+    reduced = {
+        "SENSITIVITY": results.SENSITIVITY[:2],  # the core at 0.5 and 1.5 times its default
+        "DERIVATIVE_SEPARATED": {
+            "sigma_deg": 20.0,
+            "rows": 3,
+            "table_sigma_deg": (15.0, 20.0, 25.0),
+            "table_psi_deg": (0.0, 5.0),
+        },
+        "DERIVATIVE_STEP_CASES": ((3, False, 20.0),),
+        "DERIVATIVE_STEPS": ((0.5, 0.005), (1.0, 0.01)),
+        "SPIN_SIGMA_DEG": (20.0,),
+        "MOTION_LATTICES": ((False, 3),),
+        "MOTION_VARIANTS": (("coning rate 0.1", {"coning_rates": (0.1,)}, {}),),
+    }
     original = {k: getattr(results, k) for k in reduced}
     for k, v in reduced.items():
         setattr(results, k, v)
@@ -54,7 +92,9 @@ def test_results_table_reports_each_lattice_and_judges_the_targets(tmp_path):
     assert re.search(rf"CN within 12% of the analogy \(the goal\): {re.escape(verdict)}", text)
     changes = [p["CN"] / default["CN"] - 1 for p in data["sensitivity"]]
     assert changes[0] < 0 < changes[1]  # the separated loads rise with the core (docs/method.md)
-    assert ("**not met**" in text.split("## Sensitivity")[1].split("## Momentum")[0]) == (max(map(abs, changes)) >= 0.05)
+    assert ("**not met**" in text.split("## Sensitivity")[1].split("## Momentum")[0]) == (
+        max(map(abs, changes)) >= 0.05
+    )
     (rates,) = data["rate_terms"]
     assert f"| 3 | {rates['Cl_psi_dot']:+.3f} | {rates['Cm_sigma_dot']:+.3f} |" in text
     for p in data["momentum"]:  # -rho dI/dt, the whole wake free: the same sign and size as the loads
@@ -99,24 +139,40 @@ def test_spin_section_reports_a_steady_turn():
     from flightsim.records import mode_record, trim_variables_record
     from scenarios.results_markdown import _spin_section
 
-    tables = aero.build_tables(vlm.delta_wing(rows=3), np.radians([15.0, 20.0, 25.0, 30.0, 35.0]),
-                               np.radians([0.0, 5.0, 10.0]), aero.SerialExecutor(), separation=False, progress=False)
+    tables = aero.build_tables(
+        vlm.delta_wing(rows=3),
+        np.radians([15.0, 20.0, 25.0, 30.0, 35.0]),
+        np.radians([0.0, 5.0, 10.0]),
+        aero.SerialExecutor(),
+        separation=False,
+        progress=False,
+    )
     aircraft = fs.default_aircraft(cg=0.60)
     system = fs.FlightSystem(fs.FreeFlight(aircraft), fs.TableAero(tables, aircraft))
     turn = fs.trim_spin(system, sigma=np.radians(25.0), coning_rate=0.5)
     assert turn.success, turn.message
     v = trim_variables_record(turn)
-    assert v["spin_rate_rad_s"] == pytest.approx(0.5) and v["phi_deg"] == pytest.approx(np.degrees(turn.variables["phi"]))
-    assert v["radius_m"] * v["spin_rate_rad_s"] == pytest.approx(v["speed_m_s"] * np.cos(np.radians(v["gamma_deg"])),
-                                                                 rel=1e-6)
+    assert v["spin_rate_rad_s"] == pytest.approx(0.5) and v["phi_deg"] == pytest.approx(
+        np.degrees(turn.variables["phi"])
+    )
+    assert v["radius_m"] * v["spin_rate_rad_s"] == pytest.approx(
+        v["speed_m_s"] * np.cos(np.radians(v["gamma_deg"])), rel=1e-6
+    )
     modes = [mode_record(m) for m in fs.linearize(system, turn).modes]
     record = {"success": True, "message": turn.message, "residual": turn.residual, "variables": v, "modes": modes}
-    summary = {"aircraft": aircraft.name, "cg_x_over_c": aircraft.cg, "rows": 3, "turn_rate_rad_s": 0.5,
-               "points": [{"sigma_deg": 25.0, "spin": record, "turn": record}]}
+    summary = {
+        "aircraft": aircraft.name,
+        "cg_x_over_c": aircraft.cg,
+        "rows": 3,
+        "turn_rate_rad_s": 0.5,
+        "points": [{"sigma_deg": 25.0, "spin": record, "turn": record}],
+    }
     text = "\n".join(_spin_section(summary))
     worst = max(modes, key=lambda m: m["eigenvalue_real_1_s"])
-    assert (f"| 25 | turn | {v['speed_m_s']:.2f} | 0.500 | {v['radius_m']:.1f} | {v['descent_rate_m_s']:.2f} "
-            f"| {v['phi_deg']:+.1f} |") in text
+    assert (
+        f"| 25 | turn | {v['speed_m_s']:.2f} | 0.500 | {v['radius_m']:.1f} | {v['descent_rate_m_s']:.2f} "
+        f"| {v['phi_deg']:+.1f} |"
+    ) in text
     assert f"{worst['name']}, {worst['eigenvalue_real_1_s']:+.2f}" in text
     assert "no equilibrium" not in text
 
@@ -136,10 +192,12 @@ def test_bad_arguments_exit_2_before_any_run(tmp_path, capsys):
 def test_command_line_reproduces_the_options_off_their_defaults():
     """The command a document names: a flag without a value, a list by its items, an empty
     list by the option alone; the output, workers and cache are not part of it."""
-    args = results._parser().parse_args(["--no-motion-study", "--rows", "5", "10", "--sensitivity-sigma-deg",
-                                         "--workers", "1", "--out", "x.md"])
-    assert results._command(args) == ("python -m scenarios.results --rows 5 10 --sensitivity-sigma-deg "
-                                      "--no-motion-study")
+    args = results._parser().parse_args(
+        ["--no-motion-study", "--rows", "5", "10", "--sensitivity-sigma-deg", "--workers", "1", "--out", "x.md"]
+    )
+    assert results._command(args) == (
+        "python -m scenarios.results --rows 5 10 --sensitivity-sigma-deg --no-motion-study"
+    )
 
 
 def test_committed_results_table_is_the_generated_one_with_the_default_command():
@@ -148,9 +206,19 @@ def test_committed_results_table_is_the_generated_one_with_the_default_command()
     text = (ROOT / "docs" / "results.md").read_text()
     first = text.splitlines()[2]
     assert first.startswith("Generated by `python -m scenarios.results` (code version")
-    for section in ("## Attached flow", "## Separated steady loads", "## Sensitivity to the numerical lengths",
-                    "## Rate terms against the lattice", "## Momentum check", "## The paper's validation", "## Where the model breaks down",
-                    "## Flight: trim and modes of the default aircraft", "## Flight: steady spins and turns",
-                    "## Wing rock", "## Stability derivatives", "## Characteristic-motion parameters"):
+    for section in (
+        "## Attached flow",
+        "## Separated steady loads",
+        "## Sensitivity to the numerical lengths",
+        "## Rate terms against the lattice",
+        "## Momentum check",
+        "## The paper's validation",
+        "## Where the model breaks down",
+        "## Flight: trim and modes of the default aircraft",
+        "## Flight: steady spins and turns",
+        "## Wing rock",
+        "## Stability derivatives",
+        "## Characteristic-motion parameters",
+    ):
         assert section in text
     assert f"| 20 | {vlm.DEFAULT_ROWS} |" in text

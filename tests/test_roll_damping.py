@@ -23,8 +23,13 @@ import vlm
 
 
 def _roll_damping(aspect_ratio, sigma_deg):
-    tables = aero.build_tables(vlm.delta_wing(aspect_ratio, rows=5), np.radians(sigma_deg), np.radians([0.0]),
-                               aero.SerialExecutor(), progress=False)
+    tables = aero.build_tables(
+        vlm.delta_wing(aspect_ratio, rows=5),
+        np.radians(sigma_deg),
+        np.radians([0.0]),
+        aero.SerialExecutor(),
+        progress=False,
+    )
     return tables.psi_dot["Cl"][:, 0]
 
 

@@ -22,8 +22,15 @@ TABLE_ARGS = ["--attached", "--rows", "3", "--no-progress"]
 def cache_dir(tmp_path_factory):
     """A run cache holding the attached 3-row tables on the paper's grid."""
     path = tmp_path_factory.mktemp("runs")
-    aero.build_tables(vlm.delta_wing(rows=3), np.radians([20.0, 25.0, 30.0]), np.radians([0.0, 5.0, 10.0]),
-                      aero.SerialExecutor(), separation=False, progress=False, cache_dir=path)
+    aero.build_tables(
+        vlm.delta_wing(rows=3),
+        np.radians([20.0, 25.0, 30.0]),
+        np.radians([0.0, 5.0, 10.0]),
+        aero.SerialExecutor(),
+        separation=False,
+        progress=False,
+        cache_dir=path,
+    )
     return path
 
 
@@ -68,8 +75,22 @@ def test_classification_of_synthetic_histories():
 
 def test_wing_rock_scenario_reduced(tmp_path, cache_dir):
     out = tmp_path / "wr"
-    rc = wing_rock.main(["--sigma-deg", "20", "30", "--travel", "8", "--repeats", "1", "--out", str(out),
-                         "--cache-dir", str(cache_dir), *TABLE_ARGS])
+    rc = wing_rock.main(
+        [
+            "--sigma-deg",
+            "20",
+            "30",
+            "--travel",
+            "8",
+            "--repeats",
+            "1",
+            "--out",
+            str(out),
+            "--cache-dir",
+            str(cache_dir),
+            *TABLE_ARGS,
+        ]
+    )
     assert rc == 0
     summary = json.loads((out / "wing_rock.json").read_text())
     assert [r["sigma_deg"] for r in summary["results"]] == [20.0, 30.0]
@@ -92,9 +113,32 @@ def test_levin_katz_preset_runs_each_wing_with_its_rig(tmp_path, cache_dir):
     preset's (here the lattice, the incidences, the length and the tables' grid, to keep the
     test short)."""
     out = tmp_path / "lk"
-    rc = wing_rock.main(["--preset", "levin-katz", "--sigma-deg", "25", "--travel", "4", "--repeats", "1",
-                         "--no-coupled", "--out", str(out), "--cache-dir", str(cache_dir), *TABLE_ARGS,
-                         "--table-sigma-deg", "20", "25", "30", "--table-psi-deg", "0", "5", "10"])
+    rc = wing_rock.main(
+        [
+            "--preset",
+            "levin-katz",
+            "--sigma-deg",
+            "25",
+            "--travel",
+            "4",
+            "--repeats",
+            "1",
+            "--no-coupled",
+            "--out",
+            str(out),
+            "--cache-dir",
+            str(cache_dir),
+            *TABLE_ARGS,
+            "--table-sigma-deg",
+            "20",
+            "25",
+            "30",
+            "--table-psi-deg",
+            "0",
+            "5",
+            "10",
+        ]
+    )
     assert rc == 0
     for wing, aspect_ratio, inertia in (("ar1-76deg", 1.0, 0.05), ("ar0.705-80deg", 0.7053, 0.036)):
         s = json.loads((out / wing / "wing_rock.json").read_text())["settings"]
@@ -109,8 +153,26 @@ def test_rig_inertia_sets_the_roll_frequency(tmp_path, cache_dir):
     freq = {}
     for name, extra in (("light", []), ("heavy", ["--inertia", str(4 * fs.default_aircraft().inertia[0, 0])])):
         out = tmp_path / name
-        assert wing_rock.main(["--sigma-deg", "25", "--travel", "20", "--repeats", "1", "--no-coupled",
-                               "--out", str(out), "--cache-dir", str(cache_dir), *TABLE_ARGS, *extra]) == 0
+        assert (
+            wing_rock.main(
+                [
+                    "--sigma-deg",
+                    "25",
+                    "--travel",
+                    "20",
+                    "--repeats",
+                    "1",
+                    "--no-coupled",
+                    "--out",
+                    str(out),
+                    "--cache-dir",
+                    str(cache_dir),
+                    *TABLE_ARGS,
+                    *extra,
+                ]
+            )
+            == 0
+        )
         summary = json.loads((out / "wing_rock.json").read_text())
         freq[name] = summary["results"][0]["table"]["analysis"]["frequency_hz"]
     assert freq["heavy"] / freq["light"] == pytest.approx(0.5, rel=0.03)
@@ -118,8 +180,19 @@ def test_rig_inertia_sets_the_roll_frequency(tmp_path, cache_dir):
 
 
 def test_sweep_is_the_same_with_any_executor(tmp_path, cache_dir):
-    common = ["--phi0-deg", "4", "8", "--sigma-deg", "20", "27.5", "--travel", "5", "--cache-dir", str(cache_dir),
-              *TABLE_ARGS]
+    common = [
+        "--phi0-deg",
+        "4",
+        "8",
+        "--sigma-deg",
+        "20",
+        "27.5",
+        "--travel",
+        "5",
+        "--cache-dir",
+        str(cache_dir),
+        *TABLE_ARGS,
+    ]
     assert sweep.main([*common, "--serial", "--out", str(tmp_path / "serial")]) == 0
     assert sweep.main([*common, "--workers", "2", "--out", str(tmp_path / "pool")]) == 0  # spawn pool
     args = sweep._parser().parse_args([*common, "--out", str(tmp_path / "threads")])
@@ -130,8 +203,12 @@ def test_sweep_is_the_same_with_any_executor(tmp_path, cache_dir):
     assert (tmp_path / "threads" / "sweep.csv").read_text() == serial
     lines = serial.splitlines()
     assert lines[0].startswith("index [1],phi0_deg [deg],sigma_deg [deg],classification [-]")
-    assert [ln.split(",")[:3] for ln in lines[1:]] == [["0", "4", "20"], ["1", "8", "20"], ["2", "4", "27.5"],
-                                                       ["3", "8", "27.5"]]
+    assert [ln.split(",")[:3] for ln in lines[1:]] == [
+        ["0", "4", "20"],
+        ["1", "8", "20"],
+        ["2", "4", "27.5"],
+        ["3", "8", "27.5"],
+    ]
     summary = json.loads((tmp_path / "pool" / "sweep.json").read_text())
     assert [r["index"] for r in summary["rows"]] == [0, 1, 2, 3]
     assert (tmp_path / "pool" / "sweep.png").stat().st_size > 1000
@@ -141,23 +218,30 @@ def test_sweep_is_the_same_with_any_executor(tmp_path, cache_dir):
 def test_sweep_through_dask_is_the_same(tmp_path, cache_dir):
     """dask.distributed's Client.get_executor() on a 2-process LocalCluster gives the serial
     sweep's CSV byte for byte (Aircraft and TableAero travel by pickle)."""
-    distributed = pytest.importorskip("distributed", reason="dask[distributed] is not installed (pip install -e .[test])")
+    distributed = pytest.importorskip(
+        "distributed", reason="dask[distributed] is not installed (pip install -e .[test])"
+    )
     common = ["--phi0-deg", "4", "8", "--sigma-deg", "20", "--travel", "5", "--cache-dir", str(cache_dir), *TABLE_ARGS]
     assert sweep.main([*common, "--serial", "--out", str(tmp_path / "serial")]) == 0
     args = sweep._parser().parse_args([*common, "--out", str(tmp_path / "dask")])
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
-            distributed.Client(cluster) as client:
+    with (
+        distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster,
+        distributed.Client(cluster) as client,
+    ):
         sweep.run(args, executor=client.get_executor())
     assert (tmp_path / "dask" / "sweep.csv").read_text() == (tmp_path / "serial" / "sweep.csv").read_text()
 
 
-@pytest.mark.parametrize("module, argv", [
-    (wing_rock, ["--travel", "-1"]),
-    (wing_rock, ["--phi0-deg", "20"]),       # outside the tables' psi range
-    (wing_rock, ["--sigma-deg", "40"]),      # outside the tables' sigma range
-    (sweep, ["--sigma-deg", "15"]),
-    (sweep, ["--last-fraction", "0"]),
-    (sweep, ["--workers", "0"]),
-])
+@pytest.mark.parametrize(
+    "module, argv",
+    [
+        (wing_rock, ["--travel", "-1"]),
+        (wing_rock, ["--phi0-deg", "20"]),  # outside the tables' psi range
+        (wing_rock, ["--sigma-deg", "40"]),  # outside the tables' sigma range
+        (sweep, ["--sigma-deg", "15"]),
+        (sweep, ["--last-fraction", "0"]),
+        (sweep, ["--workers", "0"]),
+    ],
+)
 def test_bad_input_gives_exit_code_2(tmp_path, cache_dir, module, argv):
     assert module.main([*argv, "--out", str(tmp_path), "--cache-dir", str(cache_dir), *TABLE_ARGS]) == 2

@@ -31,8 +31,14 @@ BODY = [3, 4, 5, 10, 11, 12]  # u, v, w, p, q, r
 
 @pytest.fixture(scope="module")
 def flight():
-    tables = aero.build_tables(vlm.delta_wing(rows=3), np.radians([15.0, 20.0, 25.0, 30.0, 35.0]),
-                               np.radians([0.0, 5.0, 10.0]), aero.SerialExecutor(), separation=False, progress=False)
+    tables = aero.build_tables(
+        vlm.delta_wing(rows=3),
+        np.radians([15.0, 20.0, 25.0, 30.0, 35.0]),
+        np.radians([0.0, 5.0, 10.0]),
+        aero.SerialExecutor(),
+        separation=False,
+        progress=False,
+    )
     aircraft = fs.default_aircraft(cg=0.60)
     return fs.FlightSystem(fs.FreeFlight(aircraft), fs.TableAero(tables, aircraft))
 
@@ -64,8 +70,12 @@ def _check_spin(flight, res, sigma):
     # the Eq. (1) inputs at the moment reference point: inside the box, all three rates present
     air = flight.outputs(res.state, res.inputs)["airdata"]
     assert not flight.aero.range_violation(air)
-    np.testing.assert_allclose([res.variables[k] for k in ("sigma_ref", "psi_ref", "sigma_dot_hat", "psi_dot_hat",
-                                                           "phi_dot_hat")], air[:5], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(
+        [res.variables[k] for k in ("sigma_ref", "psi_ref", "sigma_dot_hat", "psi_dot_hat", "phi_dot_hat")],
+        air[:5],
+        rtol=1e-12,
+        atol=1e-15,
+    )
     assert min(abs(air[2]), abs(air[3]), abs(air[4])) > 1e-3
 
 
@@ -157,8 +167,9 @@ def test_given_coning_rate_trims_a_turn_with_the_roll_input(flight):
     right = trim_spin(flight, sigma=np.radians(25.0), coning_rate=0.5)
     _check_spin(flight, right, np.radians(25.0))
     assert right.variables["spin_rate"] == 0.5 and right.inputs[1] > np.radians(5.0)
-    assert right.variables["radius"] == pytest.approx(right.variables["speed"] * math.cos(right.variables["gamma"]) / 0.5,
-                                                      rel=1e-12)
+    assert right.variables["radius"] == pytest.approx(
+        right.variables["speed"] * math.cos(right.variables["gamma"]) / 0.5, rel=1e-12
+    )
     left = trim_spin(flight, sigma=np.radians(25.0), coning_rate=-0.5)
     assert left.success and left.inputs[1] == pytest.approx(-right.inputs[1], rel=1e-7)
 

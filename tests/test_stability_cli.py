@@ -35,8 +35,14 @@ PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 @pytest.fixture(scope="module")
 def tables_file(tmp_path_factory):
-    tables = aero.build_tables(vlm.delta_wing(rows=3), np.radians([15.0, 20.0, 25.0, 30.0, 35.0]),
-                               np.radians([0.0, 5.0, 10.0]), aero.SerialExecutor(), separation=False, progress=False)
+    tables = aero.build_tables(
+        vlm.delta_wing(rows=3),
+        np.radians([15.0, 20.0, 25.0, 30.0, 35.0]),
+        np.radians([0.0, 5.0, 10.0]),
+        aero.SerialExecutor(),
+        separation=False,
+        progress=False,
+    )
     path = tmp_path_factory.mktemp("tables") / "tables.npz"
     tables.save(path)
     return path
@@ -45,8 +51,9 @@ def tables_file(tmp_path_factory):
 @pytest.fixture(scope="module")
 def scenario(tables_file, tmp_path_factory):
     out = tmp_path_factory.mktemp("stability")
-    code = stability.main(["--tables", str(tables_file), "--out", str(out), "--no-progress",
-                           "--sigma-deg", "12", "20", "25", "30"])
+    code = stability.main(
+        ["--tables", str(tables_file), "--out", str(out), "--no-progress", "--sigma-deg", "12", "20", "25", "30"]
+    )
     return code, out
 
 
@@ -68,8 +75,13 @@ def _linearize(tables_file, rig, sigma_deg):
 def test_scenario_writes_files(scenario):
     code, out = scenario
     assert code == 0
-    for name in ("stability.csv", "stability.json", "stability_eigenvalues.png", "stability_modes.png",
-                 "stability_onset.png"):
+    for name in (
+        "stability.csv",
+        "stability.json",
+        "stability_eigenvalues.png",
+        "stability_modes.png",
+        "stability_onset.png",
+    ):
         assert (out / name).is_file(), name
     for name in ("stability_eigenvalues.png", "stability_modes.png", "stability_onset.png"):
         assert (out / name).read_bytes()[:8] == PNG_MAGIC
@@ -178,8 +190,14 @@ def test_sting_roll_only_offsets_the_rig_angle(tables_file):
     with the equilibrium at phi_r = -5 deg."""
     tables = aero.Tables.load(tables_file)
     aircraft = fs.default_aircraft()
-    points = {psi0: [p for p in stability.trim_points(aircraft, tables, [25.0], psi0_deg=psi0, onset=None)
-                     if p["config"] == "rig"] for psi0 in (0.0, 5.0)}
+    points = {
+        psi0: [
+            p
+            for p in stability.trim_points(aircraft, tables, [25.0], psi0_deg=psi0, onset=None)
+            if p["config"] == "rig"
+        ]
+        for psi0 in (0.0, 5.0)
+    }
     (p0,), (p5,) = points[0.0], points[5.0]
     assert p5["variables"]["phi_r_deg"] == pytest.approx(p0["variables"]["phi_r_deg"] - 5.0, abs=1e-6)
     assert p5["psi_deg"] == pytest.approx(p0["psi_deg"], abs=1e-6)
@@ -208,11 +226,32 @@ def run_cli(args, capsys):
 
 
 def test_cli_prints_modes(tables_file, capsys):
-    code, out, err = run_cli(["trim", "--tables", tables_file, "--sigma-deg", 25,
-                              "--aircraft", ROOT / "examples/aircraft/paper_delta_model.toml"], capsys)
+    code, out, err = run_cli(
+        [
+            "trim",
+            "--tables",
+            tables_file,
+            "--sigma-deg",
+            25,
+            "--aircraft",
+            ROOT / "examples/aircraft/paper_delta_model.toml",
+        ],
+        capsys,
+    )
     assert code == 0, err
-    for text in ("success: True", "residual", "speed", "m/s", "delta_e", "deg", "short period", "phugoid",
-                 "Dutch roll", "omega_n [rad/s]", "t_half [s]"):
+    for text in (
+        "success: True",
+        "residual",
+        "speed",
+        "m/s",
+        "delta_e",
+        "deg",
+        "short period",
+        "phugoid",
+        "Dutch roll",
+        "omega_n [rad/s]",
+        "t_half [s]",
+    ):
         assert text in out, text
 
 
@@ -238,13 +277,16 @@ def test_cli_json(tables_file, capsys):
     assert rep["variables"]["phi_r_deg"] == pytest.approx(0.0, abs=1e-6)
 
 
-@pytest.mark.parametrize("args, text", [
-    (["trim", "--sigma-deg", "nan"], "--sigma-deg"),
-    (["trim", "--sigma-deg", 25, "--aircraft", "/nonexistent/aircraft.toml"], "cannot read aircraft file"),
-    (["trim", "--sigma-deg", 25, "--rig", "sideways"], "invalid choice"),
-    (["trim", "--sigma-deg", 25, "--rig", "free-to-roll", "--speed", 0], "--speed"),
-    (["trim", "--sigma-deg", 25, "--cg", 2], "--cg"),
-])
+@pytest.mark.parametrize(
+    "args, text",
+    [
+        (["trim", "--sigma-deg", "nan"], "--sigma-deg"),
+        (["trim", "--sigma-deg", 25, "--aircraft", "/nonexistent/aircraft.toml"], "cannot read aircraft file"),
+        (["trim", "--sigma-deg", 25, "--rig", "sideways"], "invalid choice"),
+        (["trim", "--sigma-deg", 25, "--rig", "free-to-roll", "--speed", 0], "--speed"),
+        (["trim", "--sigma-deg", 25, "--cg", 2], "--cg"),
+    ],
+)
 def test_cli_bad_input(tables_file, capsys, args, text):
     code, _, err = run_cli([*args, "--tables", tables_file], capsys)
     assert code == 2
@@ -269,10 +311,13 @@ def test_cli_bad_tables_file(tmp_path, capsys):
     assert code == 2 and "not a tables file" in err
 
 
-@pytest.mark.parametrize("args, text", [
-    (["--rig", "free-to-pitch", "--sigma-deg", 25], "rig trim failed: no equilibrium found"),
-    (["--sigma-deg", 40], "outside the tables' range"),
-])
+@pytest.mark.parametrize(
+    "args, text",
+    [
+        (["--rig", "free-to-pitch", "--sigma-deg", 25], "rig trim failed: no equilibrium found"),
+        (["--sigma-deg", 40], "outside the tables' range"),
+    ],
+)
 def test_cli_impossible_trim(tables_file, capsys, args, text):
     code, out, err = run_cli(["trim", "--tables", tables_file, *args], capsys)
     assert code == 1
@@ -284,7 +329,25 @@ def test_cli_impossible_trim(tables_file, capsys, args, text):
 
 
 def test_python_m_flightsim(tables_file):
-    r = subprocess.run([sys.executable, "-m", "flightsim", "trim", "--tables", str(tables_file), "--sigma-deg", "20",
-                        "--rig", "free-to-roll", "--json"], check=False, capture_output=True, text=True, cwd=ROOT, timeout=120)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "flightsim",
+            "trim",
+            "--tables",
+            str(tables_file),
+            "--sigma-deg",
+            "20",
+            "--rig",
+            "free-to-roll",
+            "--json",
+        ],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+    )
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["modes"][0]["name"] == "roll oscillation"

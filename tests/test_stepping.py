@@ -19,8 +19,9 @@ def test_stepping_reproduces_simulate_bitwise(separation):
     cn, cl = [], []
     for n in range(1, run.time.size + 1):
         st = motion.state(n * dt)
-        loads = solver.step(body_velocity(1.0, st.sigma, st.psi),
-                            body_rates(st.sigma, st.psi, st.sigma_dot, st.psi_dot, st.phi_dot), dt)
+        loads = solver.step(
+            body_velocity(1.0, st.sigma, st.psi), body_rates(st.sigma, st.psi, st.sigma_dot, st.psi_dot, st.phi_dot), dt
+        )
         cn.append(loads.coefficients["CN"])
         cl.append(loads.coefficients["Cl"])
     assert np.array_equal(np.array(cn), run.coefficients["CN"])
@@ -82,13 +83,19 @@ def test_mirror_halves_the_sums_of_symmetric_flight_and_nothing_else():
     steps after a sideslip step agree with the full sums to round-off, which they would not
     if the asymmetric wake were mirrored."""
     w = vlm.delta_wing(rows=5)
-    runs = {m: vlm.simulate(w, vlm.Steady(np.radians(20.0)), travel=4.0, options=vlm.SolverOptions(mirror=m))
-            for m in (True, False)}
+    runs = {
+        m: vlm.simulate(w, vlm.Steady(np.radians(20.0)), travel=4.0, options=vlm.SolverOptions(mirror=m))
+        for m in (True, False)
+    }
     cn = runs[False].coefficients["CN"]
     assert np.max(np.abs(runs[True].coefficients["CN"] - cn)) < 1e-11 * np.max(np.abs(cn))
     assert np.max(np.abs(runs[True].coefficients["Cl"])) < 1e-14
-    yawed = [vlm.simulate(w, vlm.Steady(np.radians(20.0), np.radians(5.0)), travel=2.0,
-                          options=vlm.SolverOptions(mirror=m)).coefficients["Cl"] for m in (True, False)]
+    yawed = [
+        vlm.simulate(
+            w, vlm.Steady(np.radians(20.0), np.radians(5.0)), travel=2.0, options=vlm.SolverOptions(mirror=m)
+        ).coefficients["Cl"]
+        for m in (True, False)
+    ]
     assert np.array_equal(*yawed)
     histories = []
     for m in (True, False):
@@ -124,16 +131,19 @@ def test_bad_step_input_is_refused():
         solver.step([0.0, 0.0, 0.0], np.zeros(3))
 
 
-@pytest.mark.parametrize(("kwargs", "error", "match"), [
-    ({"max_travel": -5.0}, ValueError, "max_travel"),
-    ({"max_travel": float("nan")}, ValueError, "max_travel"),
-    ({"travel": float("inf")}, ValueError, "travel"),
-    ({"steady_tolerance": float("nan")}, ValueError, "steady_tolerance"),
-    ({"snapshots": [float("nan")]}, ValueError, "snapshots"),
-    ({"snapshots": ["late"]}, ValueError, "snapshots"),
-    ({"separation": "no"}, TypeError, "separation must be True or False, got 'no'"),
-    ({"progress": 1}, TypeError, "progress"),
-])
+@pytest.mark.parametrize(
+    ("kwargs", "error", "match"),
+    [
+        ({"max_travel": -5.0}, ValueError, "max_travel"),
+        ({"max_travel": float("nan")}, ValueError, "max_travel"),
+        ({"travel": float("inf")}, ValueError, "travel"),
+        ({"steady_tolerance": float("nan")}, ValueError, "steady_tolerance"),
+        ({"snapshots": [float("nan")]}, ValueError, "snapshots"),
+        ({"snapshots": ["late"]}, ValueError, "snapshots"),
+        ({"separation": "no"}, TypeError, "separation must be True or False, got 'no'"),
+        ({"progress": 1}, TypeError, "progress"),
+    ],
+)
 def test_simulate_refuses_bad_arguments(kwargs, error, match):
     """Every argument of simulate is checked before the run: a negative or NaN length, a NaN
     tolerance or snapshot (ValueError), and a truthy string for a boolean, which would have
@@ -182,8 +192,14 @@ def test_runs_and_builds_beyond_the_validated_incidences_warn_once():
     assert len([w for w in record if issubclass(w.category, vlm.OutsideValidatedRangeWarning)]) == 1
     assert np.all(np.isfinite(beyond.coefficients["CN"]))
     with pytest.warns(vlm.OutsideValidatedRangeWarning, match=r"table build .* reaches \|sigma\| = 46 deg") as record:
-        aero.build_tables(wing, np.radians([45.0]), np.radians([0.0]), cache_dir=False, progress=False,
-                          motions=aero.CharacteristicMotions(transient=2.0, cycles=2, max_travel=4.0))
+        aero.build_tables(
+            wing,
+            np.radians([45.0]),
+            np.radians([0.0]),
+            cache_dir=False,
+            progress=False,
+            motions=aero.CharacteristicMotions(transient=2.0, cycles=2, max_travel=4.0),
+        )
     assert len([w for w in record if issubclass(w.category, vlm.OutsideValidatedRangeWarning)]) == 1
 
 

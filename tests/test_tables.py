@@ -70,10 +70,13 @@ def test_tables_for_another_wing_are_an_error():
         t.check_wing(vlm.delta_wing(rows=20))
 
 
-@pytest.mark.parametrize("bad, match", [
-    ({"sigma": np.radians([25.0, 20.0, 30.0])}, "strictly increasing"),
-    ({"sigma": [20.0, 25.0, 30.0]}, "degrees given"),
-])
+@pytest.mark.parametrize(
+    "bad, match",
+    [
+        ({"sigma": np.radians([25.0, 20.0, 30.0])}, "strictly increasing"),
+        ({"sigma": [20.0, 25.0, 30.0]}, "degrees given"),
+    ],
+)
 def test_bad_grids_are_named(bad, match):
     terms = {t: {k: np.zeros((3, 3)) for k in vlm.COEFFICIENTS} for t in aero.TERMS}
     args = dict(sigma=SIGMA, psi=PSI, **terms, wing=vlm.delta_wing().describe()) | bad

@@ -23,10 +23,15 @@ from aero.tables import NUMERICS_VERSION
 @pytest.fixture
 def saved(tmp_path):
     tables = random_tables(seed=5)
-    tables = aero.Tables(tables.sigma, tables.psi, **{t: tables.term(t) for t in aero.TERMS}, wing=tables.wing,
-                         moment_reference=0.55, settings={"code": {"vlm_sources": tables_module.vlm_source_hash()}},
-                         diagnostics={"steady/met": np.ones((3, 3), dtype=bool),
-                                      "parity/static/Cl": np.full((3, 3), np.nan)})
+    tables = aero.Tables(
+        tables.sigma,
+        tables.psi,
+        **{t: tables.term(t) for t in aero.TERMS},
+        wing=tables.wing,
+        moment_reference=0.55,
+        settings={"code": {"vlm_sources": tables_module.vlm_source_hash()}},
+        diagnostics={"steady/met": np.ones((3, 3), dtype=bool), "parity/static/Cl": np.full((3, 3), np.nan)},
+    )
     path = tmp_path / "tables.npz"
     tables.save(path)
     return tables, path
@@ -73,17 +78,20 @@ def test_round_trip_is_bitwise_and_saving_again_gives_the_same_checksum(saved, t
     assert _read(tmp_path / "again.npz")[0] == header  # the same digests: the same bytes
 
 
-@pytest.mark.parametrize("edit, match", [
-    (lambda h, a: a.__setitem__("static/CN", a["static/CN"] * 1.5), "array 'static/CN' was changed"),
-    (lambda h, a: a.__setitem__("diag/steady/met", ~a["diag/steady/met"]), "array 'diag/steady/met' was changed"),
-    (lambda h, a: a.__setitem__("psi", a["psi"].astype(np.float32)), "array 'psi' was changed"),
-    (lambda h, a: a.pop("phi_dot/Cl"), "array 'phi_dot/Cl' is missing"),
-    (lambda h, a: a.__setitem__("extra", np.zeros(3)), "array 'extra' was added"),
-    (lambda h, a: h.__setitem__("moment_reference", 0.6), "header field 'moment_reference' was changed"),
-    (lambda h, a: h["wing"].__setitem__("span", 2.0), "header field 'wing' was changed"),
-    (lambda h, a: h.__setitem__("note", "hand made"), "header field 'note' was added"),
-    (lambda h, a: h.__setitem__("checksum", "none"), "checksum field is malformed"),
-])
+@pytest.mark.parametrize(
+    "edit, match",
+    [
+        (lambda h, a: a.__setitem__("static/CN", a["static/CN"] * 1.5), "array 'static/CN' was changed"),
+        (lambda h, a: a.__setitem__("diag/steady/met", ~a["diag/steady/met"]), "array 'diag/steady/met' was changed"),
+        (lambda h, a: a.__setitem__("psi", a["psi"].astype(np.float32)), "array 'psi' was changed"),
+        (lambda h, a: a.pop("phi_dot/Cl"), "array 'phi_dot/Cl' is missing"),
+        (lambda h, a: a.__setitem__("extra", np.zeros(3)), "array 'extra' was added"),
+        (lambda h, a: h.__setitem__("moment_reference", 0.6), "header field 'moment_reference' was changed"),
+        (lambda h, a: h["wing"].__setitem__("span", 2.0), "header field 'wing' was changed"),
+        (lambda h, a: h.__setitem__("note", "hand made"), "header field 'note' was added"),
+        (lambda h, a: h.__setitem__("checksum", "none"), "checksum field is malformed"),
+    ],
+)
 def test_a_file_edited_after_saving_is_refused_naming_what_changed(saved, tmp_path, edit, match):
     _, path = saved
     edited = _rewrite(path, tmp_path / "edited.npz", edit)
@@ -108,8 +116,11 @@ def test_a_file_without_a_checksum_predates_the_checks_and_is_refused(saved, tmp
 def test_a_file_of_another_numerics_version_is_refused(saved, tmp_path, numerics):
     _, path = saved
     other = _rewrite(path, tmp_path / "other.npz", lambda h, a: h.__setitem__("numerics_version", numerics), seal=True)
-    with pytest.raises(ValueError, match=rf"other.npz: built with numerics version {numerics!r}, but this code "
-                                         rf"computes numerics version {NUMERICS_VERSION}: .* rebuild the tables"):
+    with pytest.raises(
+        ValueError,
+        match=rf"other.npz: built with numerics version {numerics!r}, but this code "
+        rf"computes numerics version {NUMERICS_VERSION}: .* rebuild the tables",
+    ):
         aero.Tables.load(other)
 
 

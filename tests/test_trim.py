@@ -37,8 +37,14 @@ SPEED = 15.0
 
 @pytest.fixture(scope="module")
 def tables():
-    return aero.build_tables(vlm.delta_wing(rows=3), np.radians([15.0, 20.0, 25.0, 30.0, 35.0]),
-                             np.radians([0.0, 5.0, 10.0]), aero.SerialExecutor(), separation=False, progress=False)
+    return aero.build_tables(
+        vlm.delta_wing(rows=3),
+        np.radians([15.0, 20.0, 25.0, 30.0, 35.0]),
+        np.radians([0.0, 5.0, 10.0]),
+        aero.SerialExecutor(),
+        separation=False,
+        progress=False,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -59,9 +65,13 @@ def random_free_states(rng, n):
     """States inside the tables' box: sigma 18..32 deg, psi +-8 deg, small rates."""
     xs = []
     for _ in range(n):
-        x = fs.FreeFlight.initial_state(rng.uniform(5, 15), np.radians(rng.uniform(18, 32)),
-                                        np.radians(rng.uniform(-8, 8)),
-                                        euler=tuple(rng.uniform(-0.5, 0.5, 3)), omega_b=tuple(rng.uniform(-0.3, 0.3, 3)))
+        x = fs.FreeFlight.initial_state(
+            rng.uniform(5, 15),
+            np.radians(rng.uniform(18, 32)),
+            np.radians(rng.uniform(-8, 8)),
+            euler=tuple(rng.uniform(-0.5, 0.5, 3)),
+            omega_b=tuple(rng.uniform(-0.3, 0.3, 3)),
+        )
         xs.append(x)
     return xs
 
@@ -163,10 +173,16 @@ def test_glide_with_the_centre_of_mass_far_aft_says_why(tables, aircraft):
     assert not res.success
     cn = aero.TobakSchiffModel(tables).evaluate(np.radians(25.0), 0.0, 0.0, 0.0, 0.0)["CN"]
     need = np.degrees(cn * 0.2 / -aircraft.controls["delta_e"]["Cm"])
-    assert f"centre of mass ({x_cp + 0.2:.3f} c) lies aft of the tables' centre of pressure ({x_cp:.3f} c)" in res.message
+    assert (
+        f"centre of mass ({x_cp + 0.2:.3f} c) lies aft of the tables' centre of pressure ({x_cp:.3f} c)" in res.message
+    )
     assert f"about {need:+.0f} deg" in res.message and "move the centre of mass forward" in res.message
-    assert "centre of pressure" not in trim_glide(fs.FlightSystem(fs.FreeFlight(aircraft), fs.TableAero(tables, aircraft)),
-                                                  sigma=np.radians(25.0)).message
+    assert (
+        "centre of pressure"
+        not in trim_glide(
+            fs.FlightSystem(fs.FreeFlight(aircraft), fs.TableAero(tables, aircraft)), sigma=np.radians(25.0)
+        ).message
+    )
 
 
 def test_glide_outside_table_fails_naming_the_bound(flight):
@@ -221,8 +237,7 @@ def test_linear_response_matches_nonlinear_roll(tables, aircraft):
     mode = lin.mode("roll oscillation")
     duration = 5 * mode.period
     phi0 = np.radians(0.5)
-    run = fs.simulate(system, x0=[phi0, 0.0], duration=duration,
-                      options=fs.IntegrationOptions(dt=mode.period / 50))
+    run = fs.simulate(system, x0=[phi0, 0.0], duration=duration, options=fs.IntegrationOptions(dt=mode.period / 50))
     assert run.status == 0, run.message
     t = run.time
     resp = control.initial_response(lin.system, T=t, X0=[phi0, 0.0])
@@ -388,10 +403,12 @@ def test_textbook_longitudinal_modes_are_named_and_match_the_published_roots():
     Flight: Stability and Control*, 3rd ed. (Wiley, 1996), chapter 6: A in (u, w, q, theta),
     ft and s, u0 = 773.98 ft/s; published roots short period -0.3719 +- 0.8875i, phugoid
     -0.003289 +- 0.06723i (the fast pair is also the w-dominated one: both criteria agree)."""
-    a4 = [[-0.006868, 0.01395, 0.0, -32.2],
-          [-0.09055, -0.3151, 773.98, 0.0],
-          [0.0001187, -0.001026, -0.4285, 0.0],
-          [0.0, 0.0, 1.0, 0.0]]
+    a4 = [
+        [-0.006868, 0.01395, 0.0, -32.2],
+        [-0.09055, -0.3151, 773.98, 0.0],
+        [0.0001187, -0.001026, -0.4285, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+    ]
     x, a = _embed_longitudinal(a4, 773.98)
     modes = {m.name: m for m in free_flight_modes(x, a)}
     # to half a unit of the last published digit, real and imaginary parts
@@ -423,8 +440,9 @@ def test_a_fast_unstable_phugoid_like_pair_is_the_phugoid():
     eigenvectors do not.  A third shape, speed and sigma equal (rho = 1 is phugoid-like, rho =
     0.5 neither), is given a descriptive name."""
     speed = 10.0
-    a4 = _longitudinal_from_modes(speed, [(2.0 + 3.0j, (1.0, 0.05j, 0.5 * np.exp(1j))),
-                                          (-1.0 + 1.0j, (0.02j, 1.0, 0.8 * np.exp(-0.5j)))])
+    a4 = _longitudinal_from_modes(
+        speed, [(2.0 + 3.0j, (1.0, 0.05j, 0.5 * np.exp(1j))), (-1.0 + 1.0j, (0.02j, 1.0, 0.8 * np.exp(-0.5j)))]
+    )
     x, a = _embed_longitudinal(a4, speed)
     modes = {m.name: m for m in free_flight_modes(x, a)}
     assert modes["phugoid"].eigenvalue == pytest.approx(2.0 + 3.0j)

@@ -20,8 +20,14 @@ WING = vlm.delta_wing(rows=3)
 
 @pytest.fixture(scope="module")
 def model():
-    tables = aero.build_tables(WING, np.radians([20.0, 25.0, 30.0]), np.radians([0.0, 5.0, 10.0]),
-                               aero.SerialExecutor(), separation=False, progress=False)
+    tables = aero.build_tables(
+        WING,
+        np.radians([20.0, 25.0, 30.0]),
+        np.radians([0.0, 5.0, 10.0]),
+        aero.SerialExecutor(),
+        separation=False,
+        progress=False,
+    )
     return aero.TobakSchiffModel(tables)
 
 
@@ -61,8 +67,9 @@ def test_model_reproduces_direct_runs_of_slow_motions(model, name):
             z = np.zeros_like(np.asarray(sigma_dot))
             return model.evaluate(sigma, psi, z, z, z)
 
-    static = aero.validation.comparison_from_run(StaticOnly(), case, vlm.simulate(WING, case.motion, travel=case.travel,
-                                                                               separation=False))
+    static = aero.validation.comparison_from_run(
+        StaticOnly(), case, vlm.simulate(WING, case.motion, travel=case.travel, separation=False)
+    )
     worst = max(("CN", "Cm", "Cl"), key=lambda k: static.rms[k] / max(comp.rms[k], 1e-12))
     assert static.rms[worst] > 3.0 * comp.rms[worst]
 
@@ -86,9 +93,31 @@ def test_paper_scenario_end_to_end(tmp_path):
     """python -m scenarios.paper on a reduced case writes every figure it lists and a summary
     whose errors are small in attached flow (here with --precision mixed, recorded in the
     summary's solver options; the report test runs the default double path)."""
-    rc = paper.main(["--attached", "--rows", "3", "--sigma-deg", "20", "30", "--psi-deg", "0", "10",
-                     "--travel", "8", "--transient", "3", "--no-cache", "--out", str(tmp_path),
-                     "--workers", "1", "--no-progress", "--precision", "mixed"])
+    rc = paper.main(
+        [
+            "--attached",
+            "--rows",
+            "3",
+            "--sigma-deg",
+            "20",
+            "30",
+            "--psi-deg",
+            "0",
+            "10",
+            "--travel",
+            "8",
+            "--transient",
+            "3",
+            "--no-cache",
+            "--out",
+            str(tmp_path),
+            "--workers",
+            "1",
+            "--no-progress",
+            "--precision",
+            "mixed",
+        ]
+    )
     assert rc == 0
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["solver_options"]["precision"] == "mixed"
@@ -96,7 +125,9 @@ def test_paper_scenario_end_to_end(tmp_path):
     assert [c["case"] for c in summary["cases"]] == [f"fig{i:02d}" for i in range(9, 15)]
     for name in summary["figures"]:
         assert (tmp_path / name).stat().st_size > 1000
-    assert {"fig05_fourier.png", "fig06_Cl_terms.png", "fig07_CN_terms.png", "fig08_Cm_terms.png"} <= set(summary["figures"])
+    assert {"fig05_fourier.png", "fig06_Cl_terms.png", "fig07_CN_terms.png", "fig08_Cm_terms.png"} <= set(
+        summary["figures"]
+    )
     aero.Tables.load(tmp_path / "tables.npz").check_wing(WING)
     for c in summary["cases"]:
         assert c["rms"]["CN"] < 0.01
@@ -130,22 +161,31 @@ def test_scenario_figures_leave_the_matplotlib_backend_alone(tmp_path, monkeypat
 def test_unsettled_table_points_are_listed():
     """Every point whose steady or coning run missed the steady-state test, with its grid
     position and travel (summary.json's "unsettled", the report's table)."""
-    tables = aero.build_tables(vlm.delta_wing(rows=3), np.radians([20.0, 30.0]), np.radians([0.0]),
-                               aero.SerialExecutor(), separation=False, progress=False)
+    tables = aero.build_tables(
+        vlm.delta_wing(rows=3),
+        np.radians([20.0, 30.0]),
+        np.radians([0.0]),
+        aero.SerialExecutor(),
+        separation=False,
+        progress=False,
+    )
     assert paper.unsettled_points(tables) == []
     tables.diagnostics["steady/met"][1, 0] = False
     tables.diagnostics["steady/travel"][1, 0] = 30.0
-    assert paper.unsettled_points(tables) == [{"motion": "steady", "sigma_deg": pytest.approx(30.0), "psi_deg": 0.0,
-                                               "travel_chords": 30.0}]
+    assert paper.unsettled_points(tables) == [
+        {"motion": "steady", "sigma_deg": pytest.approx(30.0), "psi_deg": 0.0, "travel_chords": 30.0}
+    ]
 
 
 def test_paper_scenario_bad_input_exit_code(tmp_path, capsys):
-    rc = paper.main(["--attached", "--rows", "3", "--sigma-deg", "30", "20", "--no-cache", "--out", str(tmp_path),
-                     "--no-progress"])
+    rc = paper.main(
+        ["--attached", "--rows", "3", "--sigma-deg", "30", "20", "--no-cache", "--out", str(tmp_path), "--no-progress"]
+    )
     assert rc == 2
     assert "strictly increasing" in capsys.readouterr().err
-    rc = paper.main(["--attached", "--rows", "3", "--shed-core", "1.5", "--no-cache", "--out", str(tmp_path),
-                     "--no-progress"])
+    rc = paper.main(
+        ["--attached", "--rows", "3", "--shed-core", "1.5", "--no-cache", "--out", str(tmp_path), "--no-progress"]
+    )
     assert rc == 2
     assert "shed_core" in capsys.readouterr().err
     blocker = tmp_path / "a-file"
@@ -169,10 +209,38 @@ def test_breakdown_scenario_end_to_end(tmp_path, monkeypatch):
         return fig, axes
 
     monkeypatch.setattr(figures, "subplots", spy)
-    rc = breakdown.main(["--attached", "--rows", "3", "--sigma-deg", "15", "25", "35", "--psi-deg", "0", "10",
-                         "--frequencies", "0.1", "0.4", "--amplitudes-deg", "2", "6", "--min-travel", "8",
-                         "--cycles", "1", "--transient", "3", "--no-cache", "--out", str(tmp_path),
-                         "--workers", "1", "--no-progress"])
+    rc = breakdown.main(
+        [
+            "--attached",
+            "--rows",
+            "3",
+            "--sigma-deg",
+            "15",
+            "25",
+            "35",
+            "--psi-deg",
+            "0",
+            "10",
+            "--frequencies",
+            "0.1",
+            "0.4",
+            "--amplitudes-deg",
+            "2",
+            "6",
+            "--min-travel",
+            "8",
+            "--cycles",
+            "1",
+            "--transient",
+            "3",
+            "--no-cache",
+            "--out",
+            str(tmp_path),
+            "--workers",
+            "1",
+            "--no-progress",
+        ]
+    )
     assert rc == 0
     summary = json.loads((tmp_path / "breakdown.json").read_text())
     assert len(summary["points"]) == 4 and (tmp_path / "breakdown.png").stat().st_size > 1000
@@ -192,8 +260,9 @@ def test_separated_model_reproduces_the_papers_complex_motions():
     validation's figures are in docs/results.md), as Katz & Schiff found ("reasonable agreement"
     once the initial transient is excluded)."""
     wing = vlm.delta_wing(rows=vlm.PAPER_ROWS)
-    tables = aero.build_tables(wing, np.radians([20.0, 25.0, 30.0]), np.radians([0.0, 5.0, 10.0]),
-                               workers=2, progress=False)
+    tables = aero.build_tables(
+        wing, np.radians([20.0, 25.0, 30.0]), np.radians([0.0, 5.0, 10.0]), workers=2, progress=False
+    )
     model = aero.TobakSchiffModel(tables)
     cases = [c for c in aero.paper_cases(wing) if c.name in ("fig09", "fig11", "fig13")]
     for comp in aero.compare_cases(model, wing, cases, progress=False):

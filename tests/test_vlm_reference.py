@@ -79,8 +79,13 @@ def test_impulsively_started_rectangular_wing_against_katz_plotkin_program16():
     steady value (Program 16: 0.4034 at 9.94 chords).
     """
     a = np.radians(5.0)
-    r = vlm.simulate(vlm.rectangular_wing(8, rows=4, columns=26), vlm.Steady(a), travel=5.0, separation=False,
-                     options=vlm.SolverOptions(time_step=1 / 16, wake_length=12))
+    r = vlm.simulate(
+        vlm.rectangular_wing(8, rows=4, columns=26),
+        vlm.Steady(a),
+        travel=5.0,
+        separation=False,
+        options=vlm.SolverOptions(time_step=1 / 16, wake_length=12),
+    )
     cl = r.coefficients["CN"] * np.cos(a)  # Program 16's lift: the normal force's component
     for t, ref in KP_PROGRAM16_AR8.items():
         i = int(np.argmin(abs(r.travel - t)))
@@ -108,10 +113,12 @@ def test_impulsive_start_converges_to_wagner_with_chordwise_resolution():
     ratios = {}
     for rows in (4, 8):
         w = vlm.rectangular_wing(80, rows=rows, columns=6)
-        steady = vlm.simulate(w, vlm.Steady(a), travel=30, separation=False,
-                              options=vlm.SolverOptions(time_step=0.5, wake_length=30))
-        r = vlm.simulate(w, vlm.Steady(a), travel=1.0, separation=False,
-                         options=vlm.SolverOptions(time_step=1 / 16, wake_length=100))
+        steady = vlm.simulate(
+            w, vlm.Steady(a), travel=30, separation=False, options=vlm.SolverOptions(time_step=0.5, wake_length=30)
+        )
+        r = vlm.simulate(
+            w, vlm.Steady(a), travel=1.0, separation=False, options=vlm.SolverOptions(time_step=1 / 16, wake_length=100)
+        )
         ratios[rows] = np.array([r.coefficients["CN"][int(np.argmin(abs(r.travel - t)))] for t in (0.5, 1.0)])
         ratios[rows] /= steady.final()["CN"]
     phi = wagner_jones(np.array([1.0, 2.0]))
@@ -123,8 +130,16 @@ def test_lagged_and_implicit_kutta_reach_the_same_steady_state():
     """Both Kutta conditions describe the same steady flow: steady attached CN agrees to 1e-3."""
     a = np.radians(8.0)
     w = vlm.delta_wing(rows=5)
-    cn = [vlm.simulate(w, vlm.Steady(a), travel=None, separation=False,
-                       options=vlm.SolverOptions(scheme=vlm.NumericalScheme(kutta=k))).final()["CN"] for k in ("lagged", "implicit")]
+    cn = [
+        vlm.simulate(
+            w,
+            vlm.Steady(a),
+            travel=None,
+            separation=False,
+            options=vlm.SolverOptions(scheme=vlm.NumericalScheme(kutta=k)),
+        ).final()["CN"]
+        for k in ("lagged", "implicit")
+    ]
     assert abs(cn[0] - cn[1]) < 1e-3 * cn[0]
 
 
@@ -175,8 +190,11 @@ def test_separated_normal_force_settles_with_the_centre_of_pressure_aft():
     assert 0.57 < 0.5 - f["Cm"] / f["CN"] < 0.67, f
 
 
-@pytest.mark.parametrize("wing", [vlm.delta_wing(rows=5), vlm.delta_wing(rows=10),
-                                  vlm.cropped_delta_wing(taper=0.4, rows=5)], ids=["delta5", "delta10", "cropped"])
+@pytest.mark.parametrize(
+    "wing",
+    [vlm.delta_wing(rows=5), vlm.delta_wing(rows=10), vlm.cropped_delta_wing(taper=0.4, rows=5)],
+    ids=["delta5", "delta10", "cropped"],
+)
 def test_only_the_wing_carries_load(wing):
     """With separation every load-carrying bound segment lies on the physical planform and the
     separation line is the physical edge: no part of the lattice is a lifting extension of the
@@ -201,7 +219,11 @@ def test_only_the_wing_carries_load(wing):
     assert np.all(distance_outside(mid) < 1e-12)
     le = lat.sep_kind == vlm.geometry.LEADING
     nodes = lat.nodes[lat.sep_nodes[np.concatenate([lat.sep_a[le], lat.sep_b[le]])]] + to_apex
-    slope = 0.5 * wing.span / c if wing.parameters["planform"] == "delta" else np.tan(np.pi / 2 - wing.parameters["leading_edge_sweep"])
+    slope = (
+        0.5 * wing.span / c
+        if wing.parameters["planform"] == "delta"
+        else np.tan(np.pi / 2 - wing.parameters["leading_edge_sweep"])
+    )
     assert nodes.size and np.allclose(np.abs(nodes[:, 1]), -nodes[:, 0] * slope, atol=1e-12)
 
 
@@ -212,7 +234,10 @@ def test_leading_edge_collocation_points_sit_inboard_of_the_edge():
     attached flow keeps the panel rule."""
     w = vlm.delta_wing(rows=5)
     dx = w.row_chord
-    for separation, expected in ((True, 0.75 * 0.25 / np.hypot(1.0, 0.25)), (False, 0.375 * 0.25 / np.hypot(1.0, 0.25))):
+    for separation, expected in (
+        (True, 0.75 * 0.25 / np.hypot(1.0, 0.25)),
+        (False, 0.375 * 0.25 / np.hypot(1.0, 0.25)),
+    ):
         col = vlm.UnsteadyVLM(w, separation=separation).lattice.collocation - [0.5 * w.root_chord, 0.0, 0.0]
         tri = [i for i, p in enumerate(w.panels) if p[1] == p[2] or p[0] == p[3]]
         # distance from the edge line |y| = -x b / 2c
@@ -222,9 +247,13 @@ def test_leading_edge_collocation_points_sit_inboard_of_the_edge():
         assert gap == pytest.approx(np.full(len(tri), expected * dx), rel=1e-9), separation
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "the separated CN over-predicts experiment and the suction analogy with the default core "
-    "(docs/method.md, 'Status of the separated solution')"))
+@pytest.mark.xfail(
+    strict=True,
+    reason=(
+        "the separated CN over-predicts experiment and the suction analogy with the default core "
+        "(docs/method.md, 'Status of the separated solution')"
+    ),
+)
 def test_separated_normal_force_near_experiment():
     """On 10 rows the separated CN at 20 deg lies within 10 % of experiment (CL 0.708 at
     20.1 deg, CN 0.754; Polhamus, NASA TN D-3767, 1966, Fig. 12) and of the suction analogy
@@ -271,8 +300,9 @@ def test_pure_coning_is_steady_in_body_axes():
     """
     w = vlm.delta_wing(rows=4)
     rate = 0.1 * 2.0 / w.span
-    r = vlm.simulate(w, vlm.Coning(np.radians(20.0), np.radians(5.0), rate), travel=None, separation=False,
-                     steady_tolerance=1e-4)
+    r = vlm.simulate(
+        w, vlm.Coning(np.radians(20.0), np.radians(5.0), rate), travel=None, separation=False, steady_tolerance=1e-4
+    )
     assert r.steady
     per_chord = int(round(1.0 / (w.row_chord / w.root_chord)))
     for v in r.coefficients.values():
@@ -287,8 +317,12 @@ def test_time_step_convergence_attached():
     differences must shrink, and the last be below 1 %."""
     a = np.radians(10.0)
     w = vlm.delta_wing(rows=5)
-    cn = [vlm.simulate(w, vlm.Steady(a), travel=None, separation=False,
-                       options=vlm.SolverOptions(time_step=dt)).final()["CN"] for dt in (0.2, 0.1, 0.05)]
+    cn = [
+        vlm.simulate(w, vlm.Steady(a), travel=None, separation=False, options=vlm.SolverOptions(time_step=dt)).final()[
+            "CN"
+        ]
+        for dt in (0.2, 0.1, 0.05)
+    ]
     d1, d2 = abs(cn[0] - cn[1]), abs(cn[1] - cn[2])
     assert d2 < d1
     assert d2 < 0.01 * cn[2]
@@ -342,8 +376,15 @@ def test_crossflow_cut_leaves_the_edge_and_rolls_up_over_the_wing():
     v = vlm.kinematics.body_velocity(1.0, np.radians(20.0), 0.0)
     for _ in range(60):
         solver.step(v, np.zeros(3))
-    snap = vlm.WakeSnapshot(solver.step_count, 6.0, solver.wake_nodes, solver.wake_gamma, solver.lattice.sep_a,
-                            solver.lattice.sep_b, solver.lattice.sep_kind)
+    snap = vlm.WakeSnapshot(
+        solver.step_count,
+        6.0,
+        solver.wake_nodes,
+        solver.wake_gamma,
+        solver.lattice.sep_a,
+        solver.lattice.sep_b,
+        solver.lattice.sep_kind,
+    )
     for x in (0.5, 0.8, 1.0):
         semispan = x * w.span / 2
         cut = snap.crossflow((0.5 - x) * w.root_chord)
@@ -452,10 +493,13 @@ def test_cropped_delta_planform():
         vlm.cropped_delta_wing(leading_edge_sweep=75.0)
 
 
-@pytest.mark.parametrize("make, coarse, fine", [
-    (lambda r: vlm.cropped_delta_wing(taper=0.4, rows=r), 10, 20),
-    (lambda r: vlm.rectangular_wing(1.0, rows=r, columns=r), 8, 16),
-])
+@pytest.mark.parametrize(
+    "make, coarse, fine",
+    [
+        (lambda r: vlm.cropped_delta_wing(taper=0.4, rows=r), 10, 20),
+        (lambda r: vlm.rectangular_wing(1.0, rows=r, columns=r), 8, 16),
+    ],
+)
 def test_low_aspect_ratio_lift_slope_converges_to_helmbold(make, coarse, fine):
     """Attached flow, 2 deg: the lattice's lift slope converges at first order (the side
     edges' singularity) from above; extrapolated from two lattices it lies within 6 % of
@@ -505,10 +549,14 @@ def test_separated_small_incidence_tends_to_attached_flow():
     assert 0.0 < excess[10] < excess[5] / 1.3, excess
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "the separated excess over attached flow is first order in alpha: the small-incidence vortex is held a core "
-    "or a panel off the edge, where Brown & Michael's lies much closer (docs/method.md, 'At small incidence the "
-    "excess is first order in the incidence')"))
+@pytest.mark.xfail(
+    strict=True,
+    reason=(
+        "the separated excess over attached flow is first order in alpha: the small-incidence vortex is held a core "
+        "or a panel off the edge, where Brown & Michael's lies much closer (docs/method.md, 'At small incidence the "
+        "excess is first order in the incidence')"
+    ),
+)
 def test_separated_excess_is_second_order_in_incidence():
     """Vortex lift grows faster than the incidence: as its square in the suction analogy
     (Polhamus NASA TN D-3767: Kv sin^2 a cos a) and as a^(5/3) in Brown & Michael's conical
@@ -534,8 +582,13 @@ def test_separated_loads_hardly_depend_on_the_vortex_core():
     a = np.radians(20.0)
     cn = {}
     for core in (0.05, 0.025):
-        r = vlm.simulate(vlm.delta_wing(rows=10), vlm.Steady(a), travel=None, max_travel=8.0,
-                         options=vlm.SolverOptions(time_step=0.05, core=core / 0.05))
+        r = vlm.simulate(
+            vlm.delta_wing(rows=10),
+            vlm.Steady(a),
+            travel=None,
+            max_travel=8.0,
+            options=vlm.SolverOptions(time_step=0.05, core=core / 0.05),
+        )
         assert r.steady, core
         cn[core] = r.final()["CN"]
     assert abs(cn[0.025] / cn[0.05] - 1.0) < 0.02, cn
@@ -560,14 +613,20 @@ def test_young_vorticity_core_hardly_moves_the_loads():
     assert abs(cn[10] - cn[20]) < 0.08 * cn[20], cn
     assert abs(cn[10] / _separated_cn_20(10).final()["CN"] - 1.0) < 0.05, cn
     w = vlm.delta_wing(rows=5)
-    runs = [vlm.simulate(w, vlm.Steady(a), travel=2.0, options=o).coefficients["CN"]
-            for o in (vlm.SolverOptions(), vlm.SolverOptions(scheme=vlm.NumericalScheme(shed_core=1.0, core_growth=3.0)))]
+    runs = [
+        vlm.simulate(w, vlm.Steady(a), travel=2.0, options=o).coefficients["CN"]
+        for o in (vlm.SolverOptions(), vlm.SolverOptions(scheme=vlm.NumericalScheme(shed_core=1.0, core_growth=3.0)))
+    ]
     assert np.array_equal(*runs)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "the leading-edge launch length (one step's travel) is a numerical length of its own: at a fixed core "
-    "on 5 rows halving the step raises CN by more than the 2 % asked (docs/method.md, 'Time step and vortex core')"))
+@pytest.mark.xfail(
+    strict=True,
+    reason=(
+        "the leading-edge launch length (one step's travel) is a numerical length of its own: at a fixed core "
+        "on 5 rows halving the step raises CN by more than the 2 % asked (docs/method.md, 'Time step and vortex core')"
+    ),
+)
 def test_separated_loads_are_converged_in_the_step_at_a_fixed_core():
     """Time-step convergence with leading-edge separation: on the paper's lattice at 20 deg,
     halving the step with the core radius held at 0.1 c (the default's, 0.5 U dt at U dt =

@@ -9,7 +9,16 @@ motions in the paper's aerodynamic angles (:class:`Steady`, :class:`Coning`,
 """
 
 from .geometry import DEFAULT_ROWS, PAPER_ROWS, Wing, cropped_delta_wing, delta_wing, rectangular_wing
-from .motion import CombinedMotion, Coning, Motion, MotionState, PitchOscillation, PrescribedMotion, RollOscillation, Steady
+from .motion import (
+    CombinedMotion,
+    Coning,
+    Motion,
+    MotionState,
+    PitchOscillation,
+    PrescribedMotion,
+    RollOscillation,
+    Steady,
+)
 from .resources import VLMMemoryError
 from .simulate import OutsideValidatedRangeWarning, VLMResult, WakeSnapshot, simulate
 from .coefficients import COEFFICIENTS
@@ -18,8 +27,31 @@ from .options import PAPER, NumericalScheme, SolverOptions
 from .solver import StepLoads, UnsteadyVLM, VLMDivergenceError
 
 __all__ = [
-    "Wing", "delta_wing", "DEFAULT_ROWS", "PAPER_ROWS", "cropped_delta_wing", "rectangular_wing",
-    "Motion", "MotionState", "Steady", "Coning", "PitchOscillation", "RollOscillation", "CombinedMotion", "PrescribedMotion",
-    "simulate", "VLMResult", "WakeSnapshot", "OutsideValidatedRangeWarning",
-    "UnsteadyVLM", "SolverOptions", "NumericalScheme", "Discretisation", "StepLoads", "VLMDivergenceError", "VLMMemoryError", "COEFFICIENTS", "PAPER",
+    "Wing",
+    "delta_wing",
+    "DEFAULT_ROWS",
+    "PAPER_ROWS",
+    "cropped_delta_wing",
+    "rectangular_wing",
+    "Motion",
+    "MotionState",
+    "Steady",
+    "Coning",
+    "PitchOscillation",
+    "RollOscillation",
+    "CombinedMotion",
+    "PrescribedMotion",
+    "simulate",
+    "VLMResult",
+    "WakeSnapshot",
+    "OutsideValidatedRangeWarning",
+    "UnsteadyVLM",
+    "SolverOptions",
+    "NumericalScheme",
+    "Discretisation",
+    "StepLoads",
+    "VLMDivergenceError",
+    "VLMMemoryError",
+    "COEFFICIENTS",
+    "PAPER",
 ]

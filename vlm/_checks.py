@@ -26,8 +26,9 @@ def _interval(low, high, low_open, high_open) -> str:
     return ("(" if low_open or low is None else "[") + f"{lo}, {hi}" + (")" if high_open or high is None else "]")
 
 
-def real(name: str, value, low=None, high=None, *, low_open: bool = False, high_open: bool = False,
-         what: str = "") -> float:
+def real(
+    name: str, value, low=None, high=None, *, low_open: bool = False, high_open: bool = False, what: str = ""
+) -> float:
     """``value`` as a float: a finite real number (not a bool) in the interval from ``low`` to
     ``high`` (None: unbounded; ``low_open`` / ``high_open``: the bound itself excluded).
     ``what`` follows "a finite number" in the message (units, a hint)."""
@@ -57,8 +58,13 @@ def integer(name: str, value, low=None, high=None) -> int:
         raise TypeError(f"{name} must be an integer, got {value!r} ({type(value).__name__})")
     v = int(value)
     if (low is not None and v < low) or (high is not None and v > high):
-        bounds = (f"in [{low}, {high}]" if low is not None and high is not None
-                  else f">= {low}" if low is not None else f"<= {high}")
+        bounds = (
+            f"in [{low}, {high}]"
+            if low is not None and high is not None
+            else f">= {low}"
+            if low is not None
+            else f"<= {high}"
+        )
         raise ValueError(f"{name} must be an integer {bounds}, got {value!r}")
     return v
 
@@ -74,8 +80,9 @@ def choice(name: str, value, choices) -> str:
     """``value``: one of the strings ``choices`` (a close match is suggested)."""
     choices = tuple(choices)
     if not isinstance(value, str):
-        raise TypeError(f"{name} must be one of {', '.join(map(repr, choices))}, got {value!r} "
-                        f"({type(value).__name__})")
+        raise TypeError(
+            f"{name} must be one of {', '.join(map(repr, choices))}, got {value!r} ({type(value).__name__})"
+        )
     if value not in choices:
         close = difflib.get_close_matches(value, choices, n=1)
         hint = f" (did you mean {close[0]!r}?)" if close else ""

@@ -107,82 +107,214 @@ def build_parser() -> argparse.ArgumentParser:
         ),
     )
     g = p.add_argument_group("wing")
-    g.add_argument("--planform", choices=("delta", "rectangular"), default="delta", help="planform shape (default: %(default)s)")
-    g.add_argument("--aspect-ratio", type=_positive, default=1.0, metavar="AR",
-                   help="aspect ratio b^2/S (default: %(default)s; delta AR 1 has leading-edge sweep 75.96 deg)")
-    g.add_argument("--rows", type=_count, default=None,
-                   help=f"chordwise panel rows (default: {DEFAULT_ROWS} for delta, {PAPER_ROWS} with --preset paper, 4 for rectangular)")
-    g.add_argument("--columns", type=_count, default=None,
-                   help="spanwise panel columns, rectangular wing only (default: 13)")
-    g.add_argument("--moment-reference", type=_number, default=0.5, metavar="X_C",
-                   help="moment reference point and centre of the rotations, x / c aft of the apex (the leading "
-                        "edge of a rectangular wing; default: %(default)s)")
+    g.add_argument(
+        "--planform", choices=("delta", "rectangular"), default="delta", help="planform shape (default: %(default)s)"
+    )
+    g.add_argument(
+        "--aspect-ratio",
+        type=_positive,
+        default=1.0,
+        metavar="AR",
+        help="aspect ratio b^2/S (default: %(default)s; delta AR 1 has leading-edge sweep 75.96 deg)",
+    )
+    g.add_argument(
+        "--rows",
+        type=_count,
+        default=None,
+        help=f"chordwise panel rows (default: {DEFAULT_ROWS} for delta, {PAPER_ROWS} with --preset paper, 4 for rectangular)",
+    )
+    g.add_argument(
+        "--columns", type=_count, default=None, help="spanwise panel columns, rectangular wing only (default: 13)"
+    )
+    g.add_argument(
+        "--moment-reference",
+        type=_number,
+        default=0.5,
+        metavar="X_C",
+        help="moment reference point and centre of the rotations, x / c aft of the apex (the leading "
+        "edge of a rectangular wing; default: %(default)s)",
+    )
 
     g = p.add_argument_group("motion (angles in deg; rates dimensionless)")
-    g.add_argument("--motion", choices=MOTIONS, default="steady",
-                   help="steady flight, steady coning, pitch or roll oscillation, or the paper's "
-                        "combined motion (Eq. 9) (default: %(default)s)")
-    g.add_argument("--sigma-deg", type=_number, default=25.0, metavar="DEG",
-                   help="resultant angle of attack sigma (mean value sigma0 for oscillations), in (-90, 90) (default: %(default)s)")
-    g.add_argument("--psi-deg", type=_number, default=0.0, metavar="DEG",
-                   help="aerodynamic roll angle psi (mean value psi0 for oscillations), in [-180, 180] (default: %(default)s)")
-    g.add_argument("--rate", type=_number, default=None,
-                   help="coning rate phi_dot b/(2U) for coning (default 0.1) and omega3 of combined (default 0)")
-    g.add_argument("--amplitude-deg", type=_non_negative, default=None, metavar="DEG",
-                   help="oscillation amplitude of sigma (pitch) or psi (roll) (default 5)")
-    g.add_argument("--kb", dest="reduced_frequency", type=_positive, default=None, metavar="K",
-                   help="reduced frequency k = omega b/(2U) of pitch or roll, b the span (default 0.1)")
-    g.add_argument("--sigma1-deg", type=_non_negative, default=None, metavar="DEG",
-                   help="combined: pitch amplitude sigma1 (default 0)")
-    g.add_argument("--psi1-deg", type=_non_negative, default=None, metavar="DEG",
-                   help="combined: roll amplitude psi1 (default 0)")
-    g.add_argument("--kb1", dest="reduced_frequency1", type=_non_negative, default=None, metavar="K1",
-                   help="combined: reduced frequency of the pitch oscillation, omega1 b/(2U) (default 0)")
-    g.add_argument("--kb2", dest="reduced_frequency2", type=_non_negative, default=None, metavar="K2",
-                   help="combined: reduced frequency of the roll oscillation, omega2 b/(2U) (default 0)")
-    for old, new in (("--reduced-frequency", "--kb"), ("--reduced-frequency1", "--kb1"), ("--k1", "--kb1"),
-                     ("--reduced-frequency2", "--kb2"), ("--k2", "--kb2")):
+    g.add_argument(
+        "--motion",
+        choices=MOTIONS,
+        default="steady",
+        help="steady flight, steady coning, pitch or roll oscillation, or the paper's "
+        "combined motion (Eq. 9) (default: %(default)s)",
+    )
+    g.add_argument(
+        "--sigma-deg",
+        type=_number,
+        default=25.0,
+        metavar="DEG",
+        help="resultant angle of attack sigma (mean value sigma0 for oscillations), in (-90, 90) (default: %(default)s)",
+    )
+    g.add_argument(
+        "--psi-deg",
+        type=_number,
+        default=0.0,
+        metavar="DEG",
+        help="aerodynamic roll angle psi (mean value psi0 for oscillations), in [-180, 180] (default: %(default)s)",
+    )
+    g.add_argument(
+        "--rate",
+        type=_number,
+        default=None,
+        help="coning rate phi_dot b/(2U) for coning (default 0.1) and omega3 of combined (default 0)",
+    )
+    g.add_argument(
+        "--amplitude-deg",
+        type=_non_negative,
+        default=None,
+        metavar="DEG",
+        help="oscillation amplitude of sigma (pitch) or psi (roll) (default 5)",
+    )
+    g.add_argument(
+        "--kb",
+        dest="reduced_frequency",
+        type=_positive,
+        default=None,
+        metavar="K",
+        help="reduced frequency k = omega b/(2U) of pitch or roll, b the span (default 0.1)",
+    )
+    g.add_argument(
+        "--sigma1-deg",
+        type=_non_negative,
+        default=None,
+        metavar="DEG",
+        help="combined: pitch amplitude sigma1 (default 0)",
+    )
+    g.add_argument(
+        "--psi1-deg", type=_non_negative, default=None, metavar="DEG", help="combined: roll amplitude psi1 (default 0)"
+    )
+    g.add_argument(
+        "--kb1",
+        dest="reduced_frequency1",
+        type=_non_negative,
+        default=None,
+        metavar="K1",
+        help="combined: reduced frequency of the pitch oscillation, omega1 b/(2U) (default 0)",
+    )
+    g.add_argument(
+        "--kb2",
+        dest="reduced_frequency2",
+        type=_non_negative,
+        default=None,
+        metavar="K2",
+        help="combined: reduced frequency of the roll oscillation, omega2 b/(2U) (default 0)",
+    )
+    for old, new in (
+        ("--reduced-frequency", "--kb"),
+        ("--reduced-frequency1", "--kb1"),
+        ("--k1", "--kb1"),
+        ("--reduced-frequency2", "--kb2"),
+        ("--k2", "--kb2"),
+    ):
         g.add_argument(old, action=_Renamed, new=new, help=argparse.SUPPRESS)
 
     g = p.add_argument_group("run")
-    g.add_argument("--travel", type=_positive, default=None, metavar="CHORDS",
-                   help="chords to travel U t/c (default for steady and coning: run to steady state; "
-                        "required for pitch, roll, combined)")
-    g.add_argument("--max-travel", type=_positive, default=30.0, metavar="CHORDS",
-                   help="longest run when running to steady state (default: %(default)s)")
-    g.add_argument("--attached", action="store_true",
-                   help="attached flow: leading-edge separation off, trailing-edge wake only")
-    g.add_argument("--preset", choices=("default", "paper"), default="default",
-                   help="solver settings: library defaults, or the paper's (vlm.PAPER: U dt/c = 0.2, 5 rows); "
-                        "the options below override the preset (default: %(default)s)")
-    g.add_argument("--time-step", type=_positive, default=None, metavar="UDT_C",
-                   help="chords per step U dt/c, < 10 (default: one chordwise panel length)")
-    g.add_argument("--core", type=_non_negative, default=None,
-                   help="vortex core radius of free elements, in shed-row spacings U dt (default 0.5)")
-    g.add_argument("--shed-core", type=_positive, default=None, metavar="FRACTION",
-                   help="core of newly shed vorticity as a fraction of --core, in (0, 1]; it grows to --core "
-                        "over one chord of travel (default 1: one core)")
-    g.add_argument("--bound-core", type=_non_negative, default=None, metavar="FRACTION",
-                   help="core with which the wing's bound segments act on free nodes, as a fraction of --core, "
-                        "in [0, 1] (default 1/sqrt(3), the sheet-equivalent core; 0: the singular law; 1: the free core)")
-    g.add_argument("--wake-length", type=_positive, default=None, metavar="CHORDS",
-                   help="chords of travel a shed row is kept (default 4)")
-    g.add_argument("--precision", choices=("double", "mixed"), default=None,
-                   help="arithmetic of the free vorticity's velocity sums: double (default) or mixed (float32, about "
-                        "2.5 times faster on refined lattices, loads to about 1e-5)")
+    g.add_argument(
+        "--travel",
+        type=_positive,
+        default=None,
+        metavar="CHORDS",
+        help="chords to travel U t/c (default for steady and coning: run to steady state; "
+        "required for pitch, roll, combined)",
+    )
+    g.add_argument(
+        "--max-travel",
+        type=_positive,
+        default=30.0,
+        metavar="CHORDS",
+        help="longest run when running to steady state (default: %(default)s)",
+    )
+    g.add_argument(
+        "--attached", action="store_true", help="attached flow: leading-edge separation off, trailing-edge wake only"
+    )
+    g.add_argument(
+        "--preset",
+        choices=("default", "paper"),
+        default="default",
+        help="solver settings: library defaults, or the paper's (vlm.PAPER: U dt/c = 0.2, 5 rows); "
+        "the options below override the preset (default: %(default)s)",
+    )
+    g.add_argument(
+        "--time-step",
+        type=_positive,
+        default=None,
+        metavar="UDT_C",
+        help="chords per step U dt/c, < 10 (default: one chordwise panel length)",
+    )
+    g.add_argument(
+        "--core",
+        type=_non_negative,
+        default=None,
+        help="vortex core radius of free elements, in shed-row spacings U dt (default 0.5)",
+    )
+    g.add_argument(
+        "--shed-core",
+        type=_positive,
+        default=None,
+        metavar="FRACTION",
+        help="core of newly shed vorticity as a fraction of --core, in (0, 1]; it grows to --core "
+        "over one chord of travel (default 1: one core)",
+    )
+    g.add_argument(
+        "--bound-core",
+        type=_non_negative,
+        default=None,
+        metavar="FRACTION",
+        help="core with which the wing's bound segments act on free nodes, as a fraction of --core, "
+        "in [0, 1] (default 1/sqrt(3), the sheet-equivalent core; 0: the singular law; 1: the free core)",
+    )
+    g.add_argument(
+        "--wake-length",
+        type=_positive,
+        default=None,
+        metavar="CHORDS",
+        help="chords of travel a shed row is kept (default 4)",
+    )
+    g.add_argument(
+        "--precision",
+        choices=("double", "mixed"),
+        default=None,
+        help="arithmetic of the free vorticity's velocity sums: double (default) or mixed (float32, about "
+        "2.5 times faster on refined lattices, loads to about 1e-5)",
+    )
 
     g = p.add_argument_group("output")
     g.add_argument("--json", action="store_true", help="print machine-readable JSON instead of a table")
-    g.add_argument("--plot", type=Path, default=None, metavar="PATH",
-                   help="write a PNG of the six coefficient histories and the motion angles vs U t/c")
-    g.add_argument("--wake", type=Path, default=None, metavar="PATH",
-                   help="write a PNG 3-D picture of the wing and its rolled-up wake at the end of the run")
-    g.add_argument("--crossflow", type=Path, default=None, metavar="PATH",
-                   help="write a PNG of the leading-edge sheets cut by crossflow planes at x/c 0.5, 0.8 and 1 "
-                        "(the spiral and its core) at the end of the run")
-    g.add_argument("--loading", type=Path, default=None, metavar="PATH",
-                   help="write a PNG of the spanwise loading at the end of the run (a separated run beside the "
-                        "same motion in attached flow)")
+    g.add_argument(
+        "--plot",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="write a PNG of the six coefficient histories and the motion angles vs U t/c",
+    )
+    g.add_argument(
+        "--wake",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="write a PNG 3-D picture of the wing and its rolled-up wake at the end of the run",
+    )
+    g.add_argument(
+        "--crossflow",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="write a PNG of the leading-edge sheets cut by crossflow planes at x/c 0.5, 0.8 and 1 "
+        "(the spiral and its core) at the end of the run",
+    )
+    g.add_argument(
+        "--loading",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="write a PNG of the spanwise loading at the end of the run (a separated run beside the "
+        "same motion in attached flow)",
+    )
     g.add_argument("--progress", action="store_true", help="show a progress bar (tqdm, on stderr)")
     return p
 
@@ -205,7 +337,9 @@ def _check(parser, args):
             option = "--" + name.replace("_", "-")
             err(f"{option} does not apply to --motion {args.motion} (only to {' or '.join(defaults)})")
     if args.motion in ("pitch", "combined"):
-        amp, opt = (args.amplitude_deg, "--amplitude-deg") if args.motion == "pitch" else (args.sigma1_deg, "--sigma1-deg")
+        amp, opt = (
+            (args.amplitude_deg, "--amplitude-deg") if args.motion == "pitch" else (args.sigma1_deg, "--sigma1-deg")
+        )
         limit = 90.0 - abs(args.sigma_deg)
         if not amp < limit:
             err(f"{opt} must be < 90 - |sigma| = {limit:g} degrees, got {amp:g}")
@@ -230,8 +364,12 @@ def _check(parser, args):
         err(f"--bound-core must be a fraction of --core in [0, 1], got {args.bound_core:g}")
     if args.wake_length is not None and args.wake_length >= 1e3:
         err(f"--wake-length must be < 1000 chords, got {args.wake_length:g}")
-    for option, path in (("--plot", args.plot), ("--wake", args.wake), ("--crossflow", args.crossflow),
-                         ("--loading", args.loading)):
+    for option, path in (
+        ("--plot", args.plot),
+        ("--wake", args.wake),
+        ("--crossflow", args.crossflow),
+        ("--loading", args.loading),
+    ):
         if path is None:
             continue
         if path.exists() and path.is_dir():
@@ -251,15 +389,25 @@ def _image_formats():
 # ------------------------------------------------------------------------------- building
 def _wing(args):
     if args.planform == "delta":
-        return delta_wing(args.aspect_ratio, rows=args.rows, root_chord=ROOT_CHORD,
-                          moment_reference=args.moment_reference)
-    return rectangular_wing(args.aspect_ratio, rows=args.rows, columns=args.columns if args.columns is not None else 13,
-                            chord=ROOT_CHORD, moment_reference=args.moment_reference)
+        return delta_wing(
+            args.aspect_ratio, rows=args.rows, root_chord=ROOT_CHORD, moment_reference=args.moment_reference
+        )
+    return rectangular_wing(
+        args.aspect_ratio,
+        rows=args.rows,
+        columns=args.columns if args.columns is not None else 13,
+        chord=ROOT_CHORD,
+        moment_reference=args.moment_reference,
+    )
 
 
 def _options(args):
     base = PAPER if args.preset == "paper" else SolverOptions()
-    overrides = {k: getattr(args, k) for k in ("time_step", "core", "shed_core", "bound_core", "wake_length", "precision") if getattr(args, k) is not None}
+    overrides = {
+        k: getattr(args, k)
+        for k in ("time_step", "core", "shed_core", "bound_core", "wake_length", "precision")
+        if getattr(args, k) is not None
+    }
     return base.replace(**overrides)
 
 
@@ -275,9 +423,11 @@ class _Renamed(argparse.Action):
             hint = f" (on the AR 1 delta, b = c / 2: {self.new} {0.5 * float(values):g})"
         except ValueError:
             hint = ""
-        parser.error(f"{option_string} was the reduced frequency omega c/(2U); the command line now takes the "
-                     f"paper's k = omega b/(2U), b the span, as the tables and scenarios do: give {self.new} "
-                     f"= {option_string} x b / c{hint}")
+        parser.error(
+            f"{option_string} was the reduced frequency omega c/(2U); the command line now takes the "
+            f"paper's k = omega b/(2U), b the span, as the tables and scenarios do: give {self.new} "
+            f"= {option_string} x b / c{hint}"
+        )
 
 
 def _motion(args, wing):
@@ -339,15 +489,17 @@ def _settings(args, options, derived):
         if args.motion in defaults:
             s[name] = getattr(args, name)
     s.update(derived)
-    s.update({
-        "travel": args.travel,
-        "max_travel": args.max_travel if args.travel is None else None,
-        "separation": not args.attached,
-        "preset": args.preset,
-        "speed_m_s": SPEED,
-        "root_chord_m": ROOT_CHORD,
-        "solver_options": dataclasses.asdict(options),
-    })
+    s.update(
+        {
+            "travel": args.travel,
+            "max_travel": args.max_travel if args.travel is None else None,
+            "separation": not args.attached,
+            "preset": args.preset,
+            "speed_m_s": SPEED,
+            "root_chord_m": ROOT_CHORD,
+            "solver_options": dataclasses.asdict(options),
+        }
+    )
     return s
 
 
@@ -362,15 +514,26 @@ def _table(report, motion_text):
     ]
     if report["steady"] is not None:
         lines.append(f"  steady     {'reached' if report['steady'] else 'NOT reached (stopped at --max-travel)'}")
-    lines += [f"  wall time  {report['wall_time_s']:.2f} s", "", "  coefficient                          final", "  " + "-" * 43]
+    lines += [
+        f"  wall time  {report['wall_time_s']:.2f} s",
+        "",
+        "  coefficient                          final",
+        "  " + "-" * 43,
+    ]
     for k in COEFFICIENTS:
         value = f"{report['coefficients'][k]:+.6f}".replace("-0.000000", "+0.000000")
         lines.append(f"  {k:<3} {DESCRIPTIONS[k]:<28} {value}")
     if report["settings"]["separation"]:
         lines.append("  note: the separated loads converge to a limit above the measured ones, and the paper's 5")
-        lines.append("        rows do not resolve them (docs/results.md; docs/method.md, 'Status of the separated solution')")
-    for key, what in (("plot", "histories"), ("wake", "wake picture"), ("crossflow", "crossflow picture"),
-                      ("loading", "spanwise loading")):
+        lines.append(
+            "        rows do not resolve them (docs/results.md; docs/method.md, 'Status of the separated solution')"
+        )
+    for key, what in (
+        ("plot", "histories"),
+        ("wake", "wake picture"),
+        ("crossflow", "crossflow picture"),
+        ("loading", "spanwise loading"),
+    ):
         if key in report["files"]:
             lines.append(f"  {what} written to {report['files'][key]}")
     return "\n".join(lines)
@@ -399,8 +562,13 @@ def main(argv=None) -> int:
         options = _options(args)
         motion, derived = _motion(args, wing)
         per_step = options.chords_per_step(wing)
-        run = dict(separation=not args.attached, speed=SPEED, options=options, max_travel=args.max_travel,
-                   progress=args.progress)
+        run = dict(
+            separation=not args.attached,
+            speed=SPEED,
+            options=options,
+            max_travel=args.max_travel,
+            progress=args.progress,
+        )
         start = time.perf_counter()
         result = simulate(wing, motion, travel=args.travel, snapshots=_wake_steps(args, wing, options), **run)
         wall = time.perf_counter() - start
@@ -410,8 +578,13 @@ def main(argv=None) -> int:
             if last is not None and last.step == result.time.size:
                 snap = last
             else:  # the kept wakes missed the last step: replay the (deterministic) run to it
-                replay = simulate(wing, motion, travel=float(result.travel[-1]), snapshots=[float(result.travel[-1])],
-                                  **{**run, "progress": False})
+                replay = simulate(
+                    wing,
+                    motion,
+                    travel=float(result.travel[-1]),
+                    snapshots=[float(result.travel[-1])],
+                    **{**run, "progress": False},
+                )
                 snap = replay.snapshots[-1]
         loading = None
         if args.loading is not None:
@@ -433,8 +606,7 @@ def main(argv=None) -> int:
     if loading is not None:
         files["loading"] = str(plotting.plot_spanwise_loading(loading, args.loading, title=motion_text))
     if snap is not None and args.crossflow is not None:
-        files["crossflow"] = str(plotting.plot_crossflow(snap, wing, args.crossflow,
-                                                         title=motion_text))
+        files["crossflow"] = str(plotting.plot_crossflow(snap, wing, args.crossflow, title=motion_text))
 
     report = {
         "coefficients": result.final(),

@@ -60,7 +60,9 @@ class SolverDiagnostics:
         impulse = (self.gamma[:, None] * lat.ring_area).sum(axis=0)
         m = self.n_rows
         if m:
-            impulse = impulse + (b.gamma_wake[:m, :, None] * ring_areas(b.wake[: m + 1], lat.sep_a, lat.sep_b)).sum(axis=(0, 1))
+            impulse = impulse + (b.gamma_wake[:m, :, None] * ring_areas(b.wake[: m + 1], lat.sep_a, lat.sep_b)).sum(
+                axis=(0, 1)
+            )
         if include_dropped:
             impulse = impulse + self._dropped_impulse
         return impulse
@@ -90,8 +92,9 @@ class SolverDiagnostics:
         yb = (self._ops.mid[:, 1] + 0.5 * self._ops.vec[:, 1]) / semispan
         lo, hi = np.minimum(ya, yb), np.maximum(ya, yb)
         spread = hi - lo > 1e-12
-        overlap = np.clip(np.minimum(hi[spread, None], edges[None, 1:]) - np.maximum(lo[spread, None], edges[None, :-1]),
-                          0.0, None)
+        overlap = np.clip(
+            np.minimum(hi[spread, None], edges[None, 1:]) - np.maximum(lo[spread, None], edges[None, :-1]), 0.0, None
+        )
         total = (f_seg[spread, None] * overlap / (hi - lo)[spread, None]).sum(axis=0)
         points = np.concatenate([lo[~spread], self.lattice.ring_centroid[:, 1] / semispan])
         weights = np.concatenate([f_seg[~spread], f_ring])

@@ -62,10 +62,16 @@ class Discretisation:
         """The discretisation of ``options`` on ``wing``."""
         h, scheme = options.chords_per_step(wing), options.scheme
         core = options.core * (h * wing.root_chord)
-        return cls(chords_per_step=h, root_chord=wing.root_chord, core_radius=core,
-                   shed_core_radius=scheme.shed_core * core, bound_core_radius=scheme.bound_core * core,
-                   core_growth=scheme.core_growth, kept_rows=max(1, _steps_within(options.wake_length, h)),
-                   rollup_rows=max(1, _steps_within(scheme.rollup_length, h)))
+        return cls(
+            chords_per_step=h,
+            root_chord=wing.root_chord,
+            core_radius=core,
+            shed_core_radius=scheme.shed_core * core,
+            bound_core_radius=scheme.bound_core * core,
+            core_growth=scheme.core_growth,
+            kept_rows=max(1, _steps_within(options.wake_length, h)),
+            rollup_rows=max(1, _steps_within(scheme.rollup_length, h)),
+        )
 
     @property
     def step_length(self) -> float:

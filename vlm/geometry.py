@@ -66,9 +66,19 @@ class Wing:
     moment_reference: float = 0.5
 
     def __post_init__(self):
-        object.__setattr__(self, "moment_reference", _checks.real("moment_reference", self.moment_reference, -10.0, 10.0,
-                                                                  low_open=True, high_open=True,
-                                                                  what=" (x / c aft of the apex)"))
+        object.__setattr__(
+            self,
+            "moment_reference",
+            _checks.real(
+                "moment_reference",
+                self.moment_reference,
+                -10.0,
+                10.0,
+                low_open=True,
+                high_open=True,
+                what=" (x / c aft of the apex)",
+            ),
+        )
         for arr in (self.nodes, self.panels, self.edge_kind, self.outline):
             arr.setflags(write=False)
 
@@ -158,8 +168,9 @@ DEFAULT_ROWS = 10
 PAPER_ROWS = 5
 
 
-def delta_wing(aspect_ratio: float = 1.0, rows: int = DEFAULT_ROWS, root_chord: float = 1.0,
-               moment_reference: float = 0.5) -> Wing:
+def delta_wing(
+    aspect_ratio: float = 1.0, rows: int = DEFAULT_ROWS, root_chord: float = 1.0, moment_reference: float = 0.5
+) -> Wing:
     """Flat delta wing: a square grid cut by the leading edges, as in the paper.
 
     The root chord is divided into ``rows`` equal chordwise rows and the half span into
@@ -204,8 +215,13 @@ def delta_wing(aspect_ratio: float = 1.0, rows: int = DEFAULT_ROWS, root_chord: 
     )
 
 
-def cropped_delta_wing(leading_edge_sweep: float = float(np.arctan(4.0)), taper: float = 0.2, rows: int = 5,
-                       root_chord: float = 1.0, moment_reference: float = 0.5) -> Wing:
+def cropped_delta_wing(
+    leading_edge_sweep: float = float(np.arctan(4.0)),
+    taper: float = 0.2,
+    rows: int = 5,
+    root_chord: float = 1.0,
+    moment_reference: float = 0.5,
+) -> Wing:
     """Flat cropped delta wing: a delta whose tips are cut by streamwise side edges.
 
     The leading edges run from the apex, swept by ``leading_edge_sweep``, over the first
@@ -230,16 +246,25 @@ def cropped_delta_wing(leading_edge_sweep: float = float(np.arctan(4.0)), taper:
         Moment reference point and centre of the rotations, x / c aft of the apex (default
         0.5, the paper's; :attr:`Wing.moment_reference`).
     """
-    sweep = _checks.real("leading_edge_sweep", leading_edge_sweep, 0.0, np.pi / 2, low_open=True, high_open=True,
-                         what=" of radians (degrees given? use numpy.radians)")
+    sweep = _checks.real(
+        "leading_edge_sweep",
+        leading_edge_sweep,
+        0.0,
+        np.pi / 2,
+        low_open=True,
+        high_open=True,
+        what=" of radians (degrees given? use numpy.radians)",
+    )
     rows = _checks.integer("rows", rows, 1)
     c = _checks.positive("root_chord", root_chord)
     taper = _checks.real("taper (tip chord / root chord)", taper, 0.0, 1.0, high_open=True)
     le_rows_exact = (1.0 - taper) * rows
     le_rows = round(le_rows_exact)
     if le_rows < 1 or abs(le_rows - le_rows_exact) > 1e-9:
-        raise ValueError(f"(1 - taper) * rows must be a whole number >= 1 of rows, got (1 - {taper}) * {rows} = "
-                         f"{le_rows_exact:.6g}; e.g. taper {1 - max(1, round(le_rows_exact)) / rows:.6g} with {rows} rows")
+        raise ValueError(
+            f"(1 - taper) * rows must be a whole number >= 1 of rows, got (1 - {taper}) * {rows} = "
+            f"{le_rows_exact:.6g}; e.g. taper {1 - max(1, round(le_rows_exact)) / rows:.6g} with {rows} rows"
+        )
     dx = c / rows
     dy = dx / np.tan(sweep)
     semispan = le_rows * dy
@@ -258,14 +283,20 @@ def cropped_delta_wing(leading_edge_sweep: float = float(np.arctan(4.0)), taper:
         panels=panels,
         edge_kind=kinds,
         outline=outline,
-        parameters={"planform": "cropped delta", "leading_edge_sweep": sweep, "taper": taper, "rows": rows,
-                    "root_chord": c},
+        parameters={
+            "planform": "cropped delta",
+            "leading_edge_sweep": sweep,
+            "taper": taper,
+            "rows": rows,
+            "root_chord": c,
+        },
         moment_reference=moment_reference,
     )
 
 
-def rectangular_wing(aspect_ratio: float, rows: int = 4, columns: int = 13, chord: float = 1.0,
-                     moment_reference: float = 0.5) -> Wing:
+def rectangular_wing(
+    aspect_ratio: float, rows: int = 4, columns: int = 13, chord: float = 1.0, moment_reference: float = 0.5
+) -> Wing:
     """Flat rectangular wing of ``rows`` x ``columns`` equal panels.
 
     The leading edge (kind :data:`FRONT`, never separating) lies at x = 0, the trailing edge at
@@ -307,6 +338,12 @@ def rectangular_wing(aspect_ratio: float, rows: int = 4, columns: int = 13, chor
         panels=np.array(panels, dtype=np.int64),
         edge_kind=np.array(kinds, dtype=np.int64),
         outline=outline,
-        parameters={"planform": "rectangular", "aspect_ratio": aspect_ratio, "rows": rows, "columns": columns, "chord": c},
+        parameters={
+            "planform": "rectangular",
+            "aspect_ratio": aspect_ratio,
+            "rows": rows,
+            "columns": columns,
+            "chord": c,
+        },
         moment_reference=moment_reference,
     )

@@ -149,8 +149,9 @@ def soa_args(targets, a, b, gamma, core, dtype=np.float64):
 
 
 @nb.njit(**_jit)
-def pack_lattice_segments(wake, n_rows, sep_a, sep_b, cross_g, stream_g, cross_core, stream_core,
-                          bound_a, bound_b, bound_g, bound_core, out):
+def pack_lattice_segments(
+    wake, n_rows, sep_a, sep_b, cross_g, stream_g, cross_core, stream_core, bound_a, bound_b, bound_g, bound_core, out
+):
     """Pack a wake's net vortex segments and the bound ones into ``out`` (9, capacity), as
     :func:`add_packed_velocity` takes them; returns how many (segments of zero circulation
     are skipped).
@@ -246,8 +247,9 @@ def iterate_launch(e, u_fixed, w0, w1, w2, with_w2, sep_a, sep_b, le, gamma, cor
             _pack_one(seg, s, pa, pb, gamma[s], core[s])
         worst = 0.0
         for i in range(le.size):
-            ux, uy, uz = _sum_over_segments(e[i, 0], e[i, 1], e[i, 2], seg[0], seg[1], seg[2], seg[3], seg[4], seg[5],
-                                            seg[6], seg[7], seg[8])
+            ux, uy, uz = _sum_over_segments(
+                e[i, 0], e[i, 1], e[i, 2], seg[0], seg[1], seg[2], seg[3], seg[4], seg[5], seg[6], seg[7], seg[8]
+            )
             u = (u_fixed[i, 0] + ux, u_fixed[i, 1] + uy, u_fixed[i, 2] + uz)
             for k in range(3):
                 change = e[i, k] + step * u[k] - w1[le[i], k]

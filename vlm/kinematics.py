@@ -52,9 +52,7 @@ def body_velocity(speed, sigma, psi):
     """
     speed, sigma, psi = np.broadcast_arrays(speed, sigma, psi)
     ss = np.sin(sigma)
-    return np.stack(
-        [speed * np.cos(sigma), speed * ss * np.sin(psi), speed * ss * np.cos(psi)], axis=-1
-    )
+    return np.stack([speed * np.cos(sigma), speed * ss * np.sin(psi), speed * ss * np.cos(psi)], axis=-1)
 
 
 def body_rates(sigma, psi, sigma_dot, psi_dot, phi_dot):
@@ -64,9 +62,7 @@ def body_rates(sigma, psi, sigma_dot, psi_dot, phi_dot):
     q = sigma_dot cos psi + phi_dot sin sigma sin psi
     r = -sigma_dot sin psi + phi_dot sin sigma cos psi
     """
-    sigma, psi, sigma_dot, psi_dot, phi_dot = np.broadcast_arrays(
-        sigma, psi, sigma_dot, psi_dot, phi_dot
-    )
+    sigma, psi, sigma_dot, psi_dot, phi_dot = np.broadcast_arrays(sigma, psi, sigma_dot, psi_dot, phi_dot)
     ss, cs = np.sin(sigma), np.cos(sigma)
     sp, cp = np.sin(psi), np.cos(psi)
     return np.stack(

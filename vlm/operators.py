@@ -86,10 +86,20 @@ def bound_operators(lat: Lattice, lagged: bool) -> BoundOperators:
         lu = scipy.linalg.lu_factor(influence)
         edge_normal = infl_seg[:, nl:]
         mid_from_edge = np.ascontiguousarray(unit[:, nl:, :].transpose(0, 2, 1))
-    return BoundOperators(seg_a=sa, seg_b=sb, n_load=nl, incidence=incidence, mid=mid, vec=(sb - sa)[:nl],
-                          col_and_mid=np.ascontiguousarray(np.concatenate([lat.collocation, mid])),
-                          influence=influence, mid_from_rings=mid_from_rings, lu=lu, edge_normal=edge_normal,
-                          mid_from_edge=mid_from_edge)
+    return BoundOperators(
+        seg_a=sa,
+        seg_b=sb,
+        n_load=nl,
+        incidence=incidence,
+        mid=mid,
+        vec=(sb - sa)[:nl],
+        col_and_mid=np.ascontiguousarray(np.concatenate([lat.collocation, mid])),
+        influence=influence,
+        mid_from_rings=mid_from_rings,
+        lu=lu,
+        edge_normal=edge_normal,
+        mid_from_edge=mid_from_edge,
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -126,7 +136,10 @@ def separation_line(lat: Lattice) -> SeparationLine:
     outward = np.zeros((lat.sep_nodes.size, 3))
     np.add.at(outward, lat.sep_a, out_seg)
     np.add.at(outward, lat.sep_b, out_seg)
-    return SeparationLine(nodes=lat.nodes[lat.sep_nodes],
-                          node_incidence=separation_node_incidence(lat.sep_a, lat.sep_b, lat.sep_nodes.size),
-                          leading=np.nonzero(le)[0], ansari=np.nonzero(~le)[0],
-                          outward=outward / np.linalg.norm(outward, axis=1)[:, None])
+    return SeparationLine(
+        nodes=lat.nodes[lat.sep_nodes],
+        node_incidence=separation_node_incidence(lat.sep_a, lat.sep_b, lat.sep_nodes.size),
+        leading=np.nonzero(le)[0],
+        ansari=np.nonzero(~le)[0],
+        outward=outward / np.linalg.norm(outward, axis=1)[:, None],
+    )

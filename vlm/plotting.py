@@ -63,9 +63,8 @@ def describe_motion(motion, wing=None, speed: float = 1.0) -> str:
     if isinstance(motion, Steady):
         return f"steady, sigma = {_deg(motion.sigma):.4g} deg, psi = {_deg(motion.psi):.4g} deg"
     if isinstance(motion, Coning):
-        return (
-            f"steady coning, sigma = {_deg(motion.sigma):.4g} deg, psi = {_deg(motion.psi):.4g} deg, "
-            + rate(motion.rate)
+        return f"steady coning, sigma = {_deg(motion.sigma):.4g} deg, psi = {_deg(motion.psi):.4g} deg, " + rate(
+            motion.rate
         )
     if isinstance(motion, PitchOscillation):
         return (
@@ -121,8 +120,13 @@ def plot_histories(result, path) -> Path:
         for j, key in enumerate((left, right)):
             ax = fig.add_subplot(grid[i, j], sharex=axes.get("CX"))
             axes[key] = ax
-            ax.plot(travel, result.coefficients[key], color="tab:blue" if j == 0 else "tab:purple", lw=1.4,
-                    marker="." if travel.size <= 60 else None)
+            ax.plot(
+                travel,
+                result.coefficients[key],
+                color="tab:blue" if j == 0 else "tab:purple",
+                lw=1.4,
+                marker="." if travel.size <= 60 else None,
+            )
             ax.set_ylabel(f"{key} [-]")
             ax.set_title(_COEFFICIENT_LABELS[key], fontsize=9, loc="left")
             ax.grid(True, alpha=0.3)
@@ -130,8 +134,16 @@ def plot_histories(result, path) -> Path:
             peak = float(np.max(np.abs(result.coefficients[key]))) if travel.size else 0.0
             if peak < 1e-10:  # zero to round-off: do not blow the noise up to full scale
                 ax.set_ylim(-0.05, 0.05)
-                ax.text(0.98, 0.9, f"zero to round-off (|{key}| < 1e-10)", transform=ax.transAxes,
-                        ha="right", va="top", fontsize=8, color="0.4")
+                ax.text(
+                    0.98,
+                    0.9,
+                    f"zero to round-off (|{key}| < 1e-10)",
+                    transform=ax.transAxes,
+                    ha="right",
+                    va="top",
+                    fontsize=8,
+                    color="0.4",
+                )
     ax = fig.add_subplot(grid[3, :], sharex=axes["CX"])
     ax.plot(travel, np.degrees(result.sigma), color="tab:orange", lw=1.6, label="sigma (resultant angle of attack)")
     ax.plot(travel, np.degrees(result.psi), color="tab:green", lw=1.6, label="psi (aerodynamic roll)")
@@ -152,15 +164,13 @@ def plot_histories(result, path) -> Path:
     flow = "leading-edge separation" if result.separation else "attached flow"
     steady = {True: ", steady state reached", False: ", steady state NOT reached", None: ""}[result.steady]
     fig.suptitle(
-        f"{describe_motion(result.motion, result.wing, result.speed)}\n"
-        f"{result.wing.name}, {flow}{steady}",
+        f"{describe_motion(result.motion, result.wing, result.speed)}\n{result.wing.name}, {flow}{steady}",
         fontsize=10,
     )
     return _save(fig, path)
 
 
-def plot_wake(snapshot, wing, path, title: str | None = None,
-              elevation: float = 28.0, azimuth: float = -125.0) -> Path:
+def plot_wake(snapshot, wing, path, title: str | None = None, elevation: float = 28.0, azimuth: float = -125.0) -> Path:
     """Draw the wing and its free vortex sheets at one step in 3-D; return ``path``.
 
     Parameters
@@ -236,8 +246,7 @@ def plot_wake(snapshot, wing, path, title: str | None = None,
     return _save(fig, path)
 
 
-def plot_crossflow(snapshot, wing, path, stations=(0.5, 0.8, 1.0),
-                   title: str | None = None) -> Path:
+def plot_crossflow(snapshot, wing, path, stations=(0.5, 0.8, 1.0), title: str | None = None) -> Path:
     """Draw the leading-edge sheets where they cross planes normal to the root chord; return
     ``path``.
 
@@ -276,13 +285,33 @@ def plot_crossflow(snapshot, wing, path, stations=(0.5, 0.8, 1.0),
         for side in ("starboard", "port"):
             trace, (yc, zc, gamma) = cut[side]["trace"], cut[side]["core"]
             if trace.size:
-                ax.plot(trace[:, 0] / semispan, -trace[:, 1] / semispan, "o-", color=SHEET_STYLE[LEADING][0],
-                        ms=2.5, lw=1.0, label="leading-edge sheet" if side == "starboard" else None)
+                ax.plot(
+                    trace[:, 0] / semispan,
+                    -trace[:, 1] / semispan,
+                    "o-",
+                    color=SHEET_STYLE[LEADING][0],
+                    ms=2.5,
+                    lw=1.0,
+                    label="leading-edge sheet" if side == "starboard" else None,
+                )
             if np.isfinite(yc):
-                ax.plot(yc / semispan, -zc / semispan, "x", color="tab:red", ms=9, mew=2,
-                        label="circulation centroid" if side == "starboard" else None)
-                ax.annotate(f"Gamma {abs(gamma):.3g}", (yc / semispan, -zc / semispan), textcoords="offset points",
-                            xytext=(0, 8), ha="center", fontsize=7)
+                ax.plot(
+                    yc / semispan,
+                    -zc / semispan,
+                    "x",
+                    color="tab:red",
+                    ms=9,
+                    mew=2,
+                    label="circulation centroid" if side == "starboard" else None,
+                )
+                ax.annotate(
+                    f"Gamma {abs(gamma):.3g}",
+                    (yc / semispan, -zc / semispan),
+                    textcoords="offset points",
+                    xytext=(0, 8),
+                    ha="center",
+                    fontsize=7,
+                )
         ax.set_aspect("equal")
         ax.set_xlim(-1.5, 1.5)
         ax.set_ylim(-0.5, 1.5)
@@ -292,8 +321,9 @@ def plot_crossflow(snapshot, wing, path, stations=(0.5, 0.8, 1.0),
     axes[0].set_ylabel("-z / s (up) [-]")
     axes[0].legend(loc="upper left", fontsize=7)
     head = title + "\n" if title else ""
-    fig.suptitle(f"{head}{wing.name}: crossflow cuts after {snapshot.travel:.3g} chords (step {snapshot.step})",
-                 fontsize=10)
+    fig.suptitle(
+        f"{head}{wing.name}: crossflow cuts after {snapshot.travel:.3g} chords (step {snapshot.step})", fontsize=10
+    )
     return _save(fig, path)
 
 
@@ -310,8 +340,13 @@ def plot_spanwise_loading(results, path, title: str | None = None) -> Path:
         if result.spanwise is None:
             raise ValueError(f"run {label!r} has no spanwise loading")
         eta, load = result.spanwise
-        edges = np.concatenate([[eta[0] - 0.5 * (eta[1] - eta[0]) if eta.size > 1 else -1.0],
-                                0.5 * (eta[1:] + eta[:-1]), [eta[-1] + 0.5 * (eta[-1] - eta[-2]) if eta.size > 1 else 1.0]])
+        edges = np.concatenate(
+            [
+                [eta[0] - 0.5 * (eta[1] - eta[0]) if eta.size > 1 else -1.0],
+                0.5 * (eta[1:] + eta[:-1]),
+                [eta[-1] + 0.5 * (eta[-1] - eta[-2]) if eta.size > 1 else 1.0],
+            ]
+        )
         ax.stairs(load, edges, lw=1.8, label=f"{label} (CN {result.final()['CN']:.3f})")
     ax.axhline(0.0, color="k", lw=0.6)
     ax.set_xlim(-1.0, 1.0)
@@ -319,6 +354,7 @@ def plot_spanwise_loading(results, path, title: str | None = None) -> Path:
     ax.set_ylabel("c_n c / c_mean [-]")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
-    ax.set_title((title + "\n" if title else "") + "spanwise loading at the last step (mean over the span = CN)",
-                 fontsize=10)
+    ax.set_title(
+        (title + "\n" if title else "") + "spanwise loading at the last step (mean over the span = CN)", fontsize=10
+    )
     return _save(fig, path)

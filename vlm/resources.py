@@ -41,11 +41,11 @@ def memory_estimate(n_panels: int, wake_rows: int) -> int:
     n_seg = 2 * n + 4 * root + 8
     n_q = 4 * root + 8
     dense = (
-        n_seg * n            # segment-to-ring incidence
-        + 2 * n * n_seg      # normal influence of every segment, and its temporary
-        + 2 * n * n          # the influence matrix and its LU factors
+        n_seg * n  # segment-to-ring incidence
+        + 2 * n * n_seg  # normal influence of every segment, and its temporary
+        + 2 * n * n  # the influence matrix and its LU factors
         + 6 * n_seg * n_seg  # segment-midpoint velocities per unit segment circulation, and a temporary
-        + 3 * n_seg * n      # the same per unit ring circulation
+        + 3 * n_seg * n  # the same per unit ring circulation
     )
     rows = int(wake_rows) + 2
     wake = rows * n_q * (4 * 3 + 2) + 9 * rows * 2 * n_q + 3 * rows * n_q  # nodes, velocities, packed segments, cores
@@ -84,7 +84,8 @@ def check_run_resources(wing, options) -> None:
             f"time_step {d.chords_per_step:.3g} chords (U dt = {step:.3g} m) is below 1/"
             f"{1 / MIN_STEP_PER_ROW_CHORD:g} of the lattice's row chord ({wing.row_chord:.3g} m): the shed rows "
             f"would resolve far more than the lattice can see, at a cost growing as 1 / time_step^2; use "
-            f"time_step >= {least / wing.root_chord:.3g} or refine the lattice (vlm.resources.MIN_STEP_PER_ROW_CHORD)")
+            f"time_step >= {least / wing.root_chord:.3g} or refine the lattice (vlm.resources.MIN_STEP_PER_ROW_CHORD)"
+        )
     wake_rows = d.kept_rows
     need = memory_estimate(wing.n_panels, wake_rows)
     have = available_memory()
@@ -92,4 +93,5 @@ def check_run_resources(wing, options) -> None:
         raise VLMMemoryError(
             f"this run needs about {_gib(need)} ({wing.n_panels} panels, {wake_rows} shed rows kept: wake_length "
             f"{options.wake_length:g} / time_step {d.chords_per_step:.3g} chords) but the machine has "
-            f"{_gib(have)} available; use fewer rows, a longer time_step or a shorter wake_length")
+            f"{_gib(have)} available; use fewer rows, a longer time_step or a shorter wake_length"
+        )

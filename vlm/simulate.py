@@ -135,9 +135,13 @@ def validated_range_warning(sigma_max: float, what: str) -> None:
     """Warn (``OutsideValidatedRangeWarning``) if |sigma| reaches ``sigma_max`` (rad) above
     ``VALIDATED_SIGMA_DEG``; ``what`` names the run or the build."""
     if math.degrees(abs(sigma_max)) > VALIDATED_SIGMA_DEG + 1e-9:
-        warnings.warn(f"{what} reaches |sigma| = {math.degrees(abs(sigma_max)):.4g} deg; the method is validated up "
-                      f"to {VALIDATED_SIGMA_DEG:g} deg (vlm.simulate.VALIDATED_SIGMA_DEG: vortex breakdown is not "
-                      "modelled): treat the loads beyond as unvalidated", OutsideValidatedRangeWarning, stacklevel=3)
+        warnings.warn(
+            f"{what} reaches |sigma| = {math.degrees(abs(sigma_max)):.4g} deg; the method is validated up "
+            f"to {VALIDATED_SIGMA_DEG:g} deg (vlm.simulate.VALIDATED_SIGMA_DEG: vortex breakdown is not "
+            "modelled): treat the loads beyond as unvalidated",
+            OutsideValidatedRangeWarning,
+            stacklevel=3,
+        )
 
 
 def _check_state(state, step: int, t: float) -> None:
@@ -145,11 +149,14 @@ def _check_state(state, step: int, t: float) -> None:
     prescribed motion is only checked at t = 0 on construction)."""
     values = tuple(state)
     if not all(math.isfinite(v) for v in values):
-        raise ValueError(f"the motion's state at step {step} (t = {t:.6g} s) is not finite: "
-                         f"{dict(zip(MotionState._fields, values))}")
+        raise ValueError(
+            f"the motion's state at step {step} (t = {t:.6g} s) is not finite: {dict(zip(MotionState._fields, values))}"
+        )
     if not abs(state.sigma) < 0.5 * math.pi:
-        raise ValueError(f"the motion's sigma at step {step} (t = {t:.6g} s) is {state.sigma!r} rad "
-                         f"({math.degrees(state.sigma):.4g} deg), outside (-pi/2, pi/2)")
+        raise ValueError(
+            f"the motion's sigma at step {step} (t = {t:.6g} s) is {state.sigma!r} rad "
+            f"({math.degrees(state.sigma):.4g} deg), outside (-pi/2, pi/2)"
+        )
 
 
 def simulate(
@@ -190,7 +197,9 @@ def simulate(
         raise TypeError(f"motion must be a vlm motion (vlm.Steady, vlm.Coning, ...), got {type(motion).__name__}")
     _checks.positive("speed", speed, " of m/s")
     if travel is None and not motion.steady_in_body_axes:
-        raise ValueError(f"travel (chords) is required for {type(motion).__name__}: only steady motions stop by themselves")
+        raise ValueError(
+            f"travel (chords) is required for {type(motion).__name__}: only steady motions stop by themselves"
+        )
     if travel is not None:
         _checks.positive("travel (chords)", travel)
     _checks.positive("max_travel (chords)", max_travel)
@@ -238,10 +247,16 @@ def simulate(
             while wanted and n * per_step >= wanted[0] - 1e-9:
                 wanted.pop(0)
             lat = solver.lattice
-            kept.append(WakeSnapshot(n, n * per_step, solver.wake_nodes, solver.wake_gamma, lat.sep_a, lat.sep_b, lat.sep_kind))
+            kept.append(
+                WakeSnapshot(n, n * per_step, solver.wake_nodes, solver.wake_gamma, lat.sep_a, lat.sep_b, lat.sep_kind)
+            )
         if bar is not None:
             bar.update(1)
-        if travel is None and n * per_step >= options.wake_length and steady_state_reached(history, window, steady_tolerance):
+        if (
+            travel is None
+            and n * per_step >= options.wake_length
+            and steady_state_reached(history, window, steady_tolerance)
+        ):
             steady = True
             break
     else:

@@ -56,8 +56,6 @@ LAUNCH_RELAXATION = 0.5
 _NO_SEGMENTS = np.zeros(0)  # no bound segments to pack
 
 
-
-
 class VLMDivergenceError(RuntimeError):
     """A run blew up: names the ``step`` and the ``quantity`` that went wrong, with an optional
     ``detail`` (the value, the limit)."""
@@ -112,8 +110,14 @@ class UnsteadyVLM(SolverDiagnostics):
     The state starts at rest (no wake): the first :meth:`step` is an impulsive start.
     """
 
-    def __init__(self, wing: Wing, separation: bool = True, options: SolverOptions | None = None,
-                 reference_speed: float = 1.0, density: float = 1.0):
+    def __init__(
+        self,
+        wing: Wing,
+        separation: bool = True,
+        options: SolverOptions | None = None,
+        reference_speed: float = 1.0,
+        density: float = 1.0,
+    ):
         if not isinstance(wing, Wing):
             raise TypeError(f"wing must be a vlm.Wing (from vlm.delta_wing, ...), got {type(wing).__name__}")
         options = options or SolverOptions()
@@ -133,7 +137,10 @@ class UnsteadyVLM(SolverDiagnostics):
         self.discretisation = grid = Discretisation.resolve(wing, options)
         self.dt_nominal = grid.dt(reference_speed)
         self.core_radius, self.shed_core_radius, self.bound_core_radius = (
-            grid.core_radius, grid.shed_core_radius, grid.bound_core_radius)
+            grid.core_radius,
+            grid.shed_core_radius,
+            grid.bound_core_radius,
+        )
         self.max_rows, self.rollup_rows = grid.kept_rows, grid.rollup_rows
 
         # Constant bound-lattice operators and separation-line data.
@@ -175,8 +182,9 @@ class UnsteadyVLM(SolverDiagnostics):
             return np.array_equal(np.unique(points, axis=0), np.unique(points * FLIP, axis=0))
 
         mid = 0.5 * (self._ops.seg_a + self._ops.seg_b)
-        self._mirror_ok = bool(self.options.mirror and symmetric(e) and symmetric(mid)
-                               and symmetric(self.lattice.collocation))
+        self._mirror_ok = bool(
+            self.options.mirror and symmetric(e) and symmetric(mid) and symmetric(self.lattice.collocation)
+        )
         self._mirrored = False
         if not self._mirror_ok:
             return
@@ -190,8 +198,11 @@ class UnsteadyVLM(SolverDiagnostics):
         self._mirror_mid = mirror_map(self._ops.mid)
         n_col = self.lattice.n_rings
         (ch, ci, cp), (mh, mi, mp) = self._mirror_col, self._mirror_mid
-        self._mirror_col_and_mid = (np.concatenate([ch, mh + n_col]), np.concatenate([ci, mi + n_col]),
-                                    np.concatenate([cp, mp]))
+        self._mirror_col_and_mid = (
+            np.concatenate([ch, mh + n_col]),
+            np.concatenate([ci, mi + n_col]),
+            np.concatenate([cp, mp]),
+        )
 
     # ------------------------------------------------------------------ state
     def reset(self):
@@ -241,9 +252,21 @@ class UnsteadyVLM(SolverDiagnostics):
         the count of live segments."""
         lat = self.lattice
         bound_g = _NO_SEGMENTS if bound_core is None else self._bound_strengths(self.gamma)
-        return kernels.pack_lattice_segments(wake, n_rows, lat.sep_a, lat.sep_b, cross, stream, self._cross_seg_core,
-                                             self._stream_seg_core, self._ops.seg_a, self._ops.seg_b, bound_g,
-                                             0.0 if bound_core is None else float(bound_core), self._buf.packed)
+        return kernels.pack_lattice_segments(
+            wake,
+            n_rows,
+            lat.sep_a,
+            lat.sep_b,
+            cross,
+            stream,
+            self._cross_seg_core,
+            self._stream_seg_core,
+            self._ops.seg_a,
+            self._ops.seg_b,
+            bound_g,
+            0.0 if bound_core is None else float(bound_core),
+            self._buf.packed,
+        )
 
     def _bound_strengths(self, gamma):
         """Net circulation of every bound segment (lagged: edges net of the newest wake ring)."""
@@ -267,16 +290,21 @@ class UnsteadyVLM(SolverDiagnostics):
             return out[: pts.shape[0]]
         # Symmetric flight, symmetric wake: the induced velocity of each node's mirror image
         # is the mirror image of its own (u_y reversed), so only one half is summed.
-        mirror = (self._mirror_half[:, :free_rows].ravel(), self._mirror_image[:, :free_rows].ravel(),
-                  self._mirror_on_plane[:, :free_rows].ravel())
+        mirror = (
+            self._mirror_half[:, :free_rows].ravel(),
+            self._mirror_image[:, :free_rows].ravel(),
+            self._mirror_on_plane[:, :free_rows].ravel(),
+        )
         add_mirrored(lambda t, o: self._add_induced(t, wake, n_rows, o, self.bound_core_radius), pts, mirror, out)
         return out[: pts.shape[0]]
 
     def _add_packed(self, targets, count, out, mirror):
         """Add the velocity of the first ``count`` packed segments at ``targets`` to ``out``;
         in symmetric flight summed at one half of them (``mirror``, :func:`vlm.symmetry.mirror_map`)."""
+
         def add(t, o):
             kernels.add_packed_velocity(t, self._buf.packed, count, o, self._single)
+
         if self._mirrored:
             add_mirrored(add, targets, mirror, out)
         else:
@@ -332,8 +360,23 @@ class UnsteadyVLM(SolverDiagnostics):
         k = self._pack(wake, n_rows, cross, stream, self.core_radius)
         kernels.add_packed_velocity(e, self._buf.packed, k, u_fixed, self._single)
         w2 = wake[2] if n_rows > 1 else wake[1]
-        kernels.iterate_launch(e, u_fixed, wake[0], wake[1], w2, n_rows > 1, lat.sep_a, lat.sep_b, le, g_moving,
-                               core_moving, step, LAUNCH_RELAXATION, tol, LAUNCH_ITERATIONS)
+        kernels.iterate_launch(
+            e,
+            u_fixed,
+            wake[0],
+            wake[1],
+            w2,
+            n_rows > 1,
+            lat.sep_a,
+            lat.sep_b,
+            le,
+            g_moving,
+            core_moving,
+            step,
+            LAUNCH_RELAXATION,
+            tol,
+            LAUNCH_ITERATIONS,
+        )
         # Where the flow puts it: a node launched across the wing is reflected, but none is
         # lifted to the clearance layer (a lift at every launch is a non-smooth constraint on
         # the young sheet that makes the tables' rate terms depend on the amplitude:
@@ -383,8 +426,9 @@ class UnsteadyVLM(SolverDiagnostics):
                 step_vel = u1
             max_speed = float(np.sqrt(np.max(np.sum(step_vel**2, axis=1)))) / speed
             if not np.isfinite(max_speed) or max_speed > opt.scheme.max_wake_speed:
-                raise VLMDivergenceError(n, "wake node speed",
-                                         f"max |u| = {max_speed:.3g} U > {opt.scheme.max_wake_speed} U")
+                raise VLMDivergenceError(
+                    n, "wake node speed", f"max |u| = {max_speed:.3g} U > {opt.scheme.max_wake_speed} U"
+                )
             new = pts0 + dt * step_vel
             penetrations = self._keep_off_wing(pts0, new, self._free_node_core)
             b.wake[1 : m + 1] = new.reshape(m, -1, 3)
@@ -394,7 +438,8 @@ class UnsteadyVLM(SolverDiagnostics):
         keep = min(m, self.max_rows - 1)
         if keep < m:  # the oldest ring row is dropped: keep its impulse for vortex_impulse()
             self._dropped_impulse = self._dropped_impulse + (
-                b.gamma_wake[m - 1, :, None] * ring_areas(b.wake[m - 1 : m + 1], lat.sep_a, lat.sep_b)).sum(axis=(0, 1))
+                b.gamma_wake[m - 1, :, None] * ring_areas(b.wake[m - 1 : m + 1], lat.sep_a, lat.sep_b)
+            ).sum(axis=(0, 1))
         b.wake[2 : keep + 2] = b.wake[1 : keep + 1].copy()
         b.gamma_wake[1 : keep + 1] = b.gamma_wake[0:keep].copy()
         b.gamma_wake[0] = self.gamma[lat.sep_parent]
@@ -410,8 +455,12 @@ class UnsteadyVLM(SolverDiagnostics):
         targets = self._ops.col_and_mid if self._lagged else lat.collocation
         u_w = np.zeros_like(targets)
         if k:
-            self._add_packed(targets, k, u_w, (self._mirror_col_and_mid if self._lagged else self._mirror_col)
-                             if self._mirror_ok else None)
+            self._add_packed(
+                targets,
+                k,
+                u_w,
+                (self._mirror_col_and_mid if self._lagged else self._mirror_col) if self._mirror_ok else None,
+            )
             rhs -= np.sum(u_w[:n_col] * lat.normals, axis=1)
         if self._lagged:
             rhs += self._ops.edge_normal @ b.gamma_wake[0]
@@ -447,7 +496,9 @@ class UnsteadyVLM(SolverDiagnostics):
         a0, b0 = wake[0, lat.sep_a], wake[0, lat.sep_b]
         a1, b1 = wake[1, lat.sep_a], wake[1, lat.sep_b]
         col, nrm = lat.collocation, lat.normals
-        sides = kernels.normal_influence(col, nrm, np.concatenate([a0, b1]), np.concatenate([a1, b0]), self._stream_core[0])
+        sides = kernels.normal_influence(
+            col, nrm, np.concatenate([a0, b1]), np.concatenate([a1, b0]), self._stream_core[0]
+        )
         cross = kernels.normal_influence(col, nrm, a1, b1, self._node_row_core[1])
         n_sep = lat.sep_parent.size
         per_sep = sides[:, :n_sep] + cross + sides[:, n_sep:]

@@ -53,7 +53,11 @@ def circulation_centroids(points, gamma_x) -> dict:
         wgt = np.where(sel, gamma_x, 0.0)
         total = float(wgt.sum())
         if total != 0.0:
-            out[side] = (float((wgt * points[..., 1]).sum() / total), float((wgt * points[..., 2]).sum() / total), total)
+            out[side] = (
+                float((wgt * points[..., 1]).sum() / total),
+                float((wgt * points[..., 2]).sum() / total),
+                total,
+            )
     return out
 
 
