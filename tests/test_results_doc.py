@@ -130,23 +130,15 @@ def test_results_table_reports_each_lattice_and_judges_the_targets(tmp_path):
         assert spin[kind]["message"].removeprefix("spin trim failed: ") in spins
 
 
-def test_spin_section_reports_a_steady_turn():
+def test_spin_section_reports_a_steady_turn(attached_flight_tables):
     """The spin section's row of a real steady turn (the default aircraft ballasted for 0.60 c on
     attached 3-row tables, where it trims): the turn's own numbers, which obey the helix,
     Omega R = V cos gamma."""
-    import aero
     import flightsim as fs
     from flightsim.records import mode_record, trim_variables_record
     from scenarios.results_markdown import _spin_section
 
-    tables = aero.build_tables(
-        vlm.delta_wing(rows=3),
-        np.radians([15.0, 20.0, 25.0, 30.0, 35.0]),
-        np.radians([0.0, 5.0, 10.0]),
-        aero.SerialExecutor(),
-        separation=False,
-        progress=False,
-    )
+    tables = attached_flight_tables
     aircraft = fs.default_aircraft(cg=0.60)
     system = fs.FlightSystem(fs.FreeFlight(aircraft), fs.TableAero(tables, aircraft))
     turn = fs.trim_spin(system, sigma=np.radians(25.0), coning_rate=0.5)

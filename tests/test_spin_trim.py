@@ -19,9 +19,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-import aero
 import flightsim as fs
-import vlm
 from flightsim.linearize import linearize, yaw_generator
 from flightsim.rigid_body import C_b_from_e, euler_from_quaternion
 from flightsim.trim import trim_glide, trim_spin
@@ -30,15 +28,8 @@ BODY = [3, 4, 5, 10, 11, 12]  # u, v, w, p, q, r
 
 
 @pytest.fixture(scope="module")
-def flight():
-    tables = aero.build_tables(
-        vlm.delta_wing(rows=3),
-        np.radians([15.0, 20.0, 25.0, 30.0, 35.0]),
-        np.radians([0.0, 5.0, 10.0]),
-        aero.SerialExecutor(),
-        separation=False,
-        progress=False,
-    )
+def flight(attached_flight_tables):
+    tables = attached_flight_tables
     aircraft = fs.default_aircraft(cg=0.60)
     return fs.FlightSystem(fs.FreeFlight(aircraft), fs.TableAero(tables, aircraft))
 

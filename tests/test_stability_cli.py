@@ -25,7 +25,6 @@ import pytest
 
 import aero
 import flightsim as fs
-import vlm
 from flightsim import cli
 from scenarios import stability
 
@@ -34,15 +33,8 @@ PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
 @pytest.fixture(scope="module")
-def tables_file(tmp_path_factory):
-    tables = aero.build_tables(
-        vlm.delta_wing(rows=3),
-        np.radians([15.0, 20.0, 25.0, 30.0, 35.0]),
-        np.radians([0.0, 5.0, 10.0]),
-        aero.SerialExecutor(),
-        separation=False,
-        progress=False,
-    )
+def tables_file(tmp_path_factory, attached_flight_tables):
+    tables = attached_flight_tables
     path = tmp_path_factory.mktemp("tables") / "tables.npz"
     tables.save(path)
     return path

@@ -22,7 +22,6 @@ import pytest
 
 import aero
 import flightsim as fs
-import vlm
 from flightsim.linearize import (
     Linearization,
     free_flight_modes,
@@ -36,15 +35,8 @@ SPEED = 15.0
 
 
 @pytest.fixture(scope="module")
-def tables():
-    return aero.build_tables(
-        vlm.delta_wing(rows=3),
-        np.radians([15.0, 20.0, 25.0, 30.0, 35.0]),
-        np.radians([0.0, 5.0, 10.0]),
-        aero.SerialExecutor(),
-        separation=False,
-        progress=False,
-    )
+def tables(attached_flight_tables):
+    return attached_flight_tables
 
 
 @pytest.fixture(scope="module")
