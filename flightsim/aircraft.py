@@ -24,7 +24,6 @@ All three rates are made dimensionless with b / 2V, as the project's Eq. (1) rat
 
 from __future__ import annotations
 
-import difflib
 import math
 import tomllib
 from dataclasses import dataclass, field, replace
@@ -90,9 +89,7 @@ def _number(name, value, unit, positive=False, low=None, high=None):
 
 
 def _unknown(kind, key, known):
-    close = difflib.get_close_matches(str(key), known, n=1)
-    hint = f" (did you mean {close[0]!r}?)" if close else ""
-    return ValueError(f"unknown {kind} {key!r}{hint}; known: {', '.join(known)}")
+    return ValueError(f"unknown {kind} {key!r}{_checks.suggestion(key, known)}; known: {', '.join(known)}")
 
 
 @dataclass(frozen=True, eq=False)

@@ -76,6 +76,12 @@ def flag(name: str, value) -> bool:
     return bool(value)
 
 
+def suggestion(value, known) -> str:
+    """`` (did you mean 'x'?)`` for the closest of the strings ``known`` to ``value``, or ""."""
+    close = difflib.get_close_matches(str(value), list(known), n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
 def choice(name: str, value, choices) -> str:
     """``value``: one of the strings ``choices`` (a close match is suggested)."""
     choices = tuple(choices)
@@ -84,9 +90,9 @@ def choice(name: str, value, choices) -> str:
             f"{name} must be one of {', '.join(map(repr, choices))}, got {value!r} ({type(value).__name__})"
         )
     if value not in choices:
-        close = difflib.get_close_matches(value, choices, n=1)
-        hint = f" (did you mean {close[0]!r}?)" if close else ""
-        raise ValueError(f"{name} must be one of {', '.join(map(repr, choices))}, got {value!r}{hint}")
+        raise ValueError(
+            f"{name} must be one of {', '.join(map(repr, choices))}, got {value!r}{suggestion(value, choices)}"
+        )
     return value
 
 

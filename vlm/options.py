@@ -4,7 +4,6 @@ scheme's own (:class:`NumericalScheme`) and the paper's resolution (:data:`PAPER
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import math
 from dataclasses import dataclass
 
@@ -167,8 +166,7 @@ class SolverOptions:
         theirs = {f.name for f in dataclasses.fields(NumericalScheme)}
         unknown = sorted(set(changes) - mine - theirs)
         if unknown:
-            close = difflib.get_close_matches(unknown[0], sorted(mine | theirs), n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else f"; expected one of {sorted(mine | theirs)}"
+            hint = _checks.suggestion(unknown[0], sorted(mine | theirs)) or f"; expected one of {sorted(mine | theirs)}"
             raise TypeError(f"SolverOptions.replace() got an unexpected keyword argument {unknown[0]!r}{hint}")
         own = {k: v for k, v in changes.items() if k in mine}
         scheme = own.pop("scheme", self.scheme)
