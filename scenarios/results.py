@@ -392,8 +392,9 @@ def run(args) -> dict:
         futures += [pool.submit(steady_point, *a) for _, a in jobs]
         points = gather(futures, not args.no_progress, "steady runs")
         rates = _rate_terms(args, pool)
-        derivatives = _derivatives(args, pool) if args.derivative_rows else None
-        spins = _spins(args, pool) if args.derivative_rows else None
+        separated = _separated_tables(args, pool) if args.derivative_rows else None
+        derivatives = _derivatives(args, pool, separated) if args.derivative_rows else None
+        spins = _spins(separated) if args.derivative_rows else None
         motions = None if args.no_motion_study else _motion_parameters(args, pool)
     n_momentum = len(MOMENTUM_SIGMA_DEG) * len(args.rows)
     momentum = sorted(points[:n_momentum], key=lambda p: (p["sigma_deg"], p["rows"]))
@@ -463,10 +464,10 @@ def _rate_terms(args, pool) -> list:
     return out
 
 
-def _derivatives(args, pool) -> dict:
+def _derivatives(args, pool, tables) -> dict:
     """The attached lift slope and roll damping at alpha = 0 on each ``--derivative-rows``
     lattice, and the derivatives of the default wing in separated flow
-    (``DERIVATIVE_SEPARATED``) from the VLM runs and from the Eq. (1) tables."""
+    (``DERIVATIVE_SEPARATED``) from the VLM runs and from its Eq. (1) ``tables``."""
     import flightsim as fs
 
     attached = []
@@ -483,7 +484,6 @@ def _derivatives(args, pool) -> dict:
         )
     sep = DERIVATIVE_SEPARATED
     wing, sigma = vlm.delta_wing(rows=sep["rows"]), np.radians(sep["sigma_deg"])
-    tables = _separated_tables(args, pool)
     routes = {}
     for name, d in (
         ("VLM", fs.derivatives_from_vlm(wing, sigma, executor=pool)),
@@ -568,15 +568,15 @@ def _separated_tables(args, pool):
     )
 
 
-def _spins(args, pool) -> dict:
-    """The default aircraft on the separated tables at each ``SPIN_SIGMA_DEG``: its steady spin
+def _spins(tables) -> dict:
+    """The default aircraft on the separated ``tables`` at each ``SPIN_SIGMA_DEG``: its steady spin
     to the right with the ailerons neutral (``flightsim.trim_spin``), and its steady turn at
     ``TURN_RATE`` with the ailerons solved, each with its modes in axes turning with it."""
     import flightsim as fs
     from flightsim.records import is_flight_mode, mode_record, trim_variables_record
 
     aircraft = fs.default_aircraft()
-    system = fs.FlightSystem(fs.FreeFlight(aircraft), fs.TableAero(_separated_tables(args, pool), aircraft))
+    system = fs.FlightSystem(fs.FreeFlight(aircraft), fs.TableAero(tables, aircraft))
 
     def record(trim) -> dict:
         rec = {

@@ -168,12 +168,9 @@ class SolverOptions:
         if unknown:
             hint = _checks.suggestion(unknown[0], sorted(mine | theirs)) or f"; expected one of {sorted(mine | theirs)}"
             raise TypeError(f"SolverOptions.replace() got an unexpected keyword argument {unknown[0]!r}{hint}")
-        own = {k: v for k, v in changes.items() if k in mine}
-        scheme = own.pop("scheme", self.scheme)
-        if not isinstance(scheme, NumericalScheme):
-            raise TypeError(f"scheme must be a vlm.NumericalScheme, got {scheme!r} ({type(scheme).__name__})")
-        scheme = dataclasses.replace(scheme, **{k: v for k, v in changes.items() if k in theirs})
-        return dataclasses.replace(self, scheme=scheme, **own)
+        new = dataclasses.replace(self, **{k: v for k, v in changes.items() if k in mine})  # checks ``scheme``
+        scheme = dataclasses.replace(new.scheme, **{k: v for k, v in changes.items() if k in theirs})
+        return dataclasses.replace(new, scheme=scheme)
 
     def chords_per_step(self, wing: Wing) -> float:
         return self.time_step if self.time_step is not None else wing.row_chord / wing.root_chord
